@@ -1,0 +1,59 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// \file
+/// Spatial sorting for incremental insertion: Biased Randomized Insertion Order (BRIO) rounds,
+/// each round ordered along a Hilbert curve.
+///
+/// Amenta, Choi, Rote, "Incremental constructions con BRIO" (SoCG 2003): insert a random ~1/4 of
+/// the points first (recursively), then the rest, and inside each round follow a space-filling
+/// curve so that consecutive points are close (the previous vertex is a good walk hint). The
+/// randomness between rounds keeps the expected work of randomized incremental construction; the
+/// curve order inside a round keeps point location short and memory access local.
+///
+/// The Hilbert index is computed on a 2^b grid over the bounding box (b = 63 / D bits per axis:
+/// 21 in 3D, 15 in 4D) with Skilling's transpose algorithm ("Programming the Hilbert curve", AIP
+/// Conf. Proc. 707, 2004), then points are sorted by key. Shared by Triangulation3 and
+/// Triangulation4.
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "tessera/kernel/point.h"
+
+namespace tessera::delaunay {
+
+/// Options of spatial_sort(); the defaults are the ones the triangulations use.
+struct SpatialSortOptions {
+  std::uint64_t seed = 0;     ///< seed of the shuffle that makes the rounds (deterministic)
+  bool brio = true;           ///< false: one Hilbert-sorted round, no shuffle
+  double round_ratio = 0.25;  ///< fraction of a range that goes to the earlier rounds
+  std::size_t min_round = 256;  ///< ranges smaller than this are one round
+};
+
+/// Hilbert index of grid cell `q` (D coordinates, each < 2^bits) on the D-dimensional Hilbert
+/// curve of order `bits`. Precondition: D * bits <= 64.
+template <int D>
+std::uint64_t hilbert_key(const std::uint32_t (&q)[D], int bits);
+
+/// Insertion order for `n` points stored contiguously as D doubles each (`coords[D*i + k]`).
+/// Returns a permutation of 0..n-1. Non-finite coordinates do not crash it (such points get an
+/// arbitrary place); callers reject them before inserting.
+template <int D>
+std::vector<Index> spatial_sort(const double* coords, std::size_t n,
+                                const SpatialSortOptions& options = {});
+
+/// spatial_sort() for 3D points.
+inline std::vector<Index> spatial_sort(std::span<const Point3> points,
+                                       const SpatialSortOptions& options = {}) {
+  return spatial_sort<3>(points.empty() ? nullptr : &points[0].x, points.size(), options);
+}
+
+/// spatial_sort() for 4D points.
+inline std::vector<Index> spatial_sort(std::span<const Point4> points,
+                                       const SpatialSortOptions& options = {}) {
+  return spatial_sort<4>(points.empty() ? nullptr : points[0].c.data(), points.size(), options);
+}
+
+}  // namespace tessera::delaunay

@@ -1,0 +1,136 @@
+// SPDX-License-Identifier: MIT
+#include "tessera/delaunay/spatial_sort.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <random>
+#include <utility>
+
+namespace tessera::delaunay {
+
+template <int D>
+std::uint64_t hilbert_key(const std::uint32_t (&q)[D], int bits) {
+  // Skilling's AxesToTranspose: turn axis coordinates into the "transposed" Hilbert index, then
+  // interleave its bits (most significant first) into one integer.
+  std::uint32_t x[D];
+  for (int i = 0; i < D; ++i) x[i] = q[i];
+  const std::uint32_t m = std::uint32_t(1) << (bits - 1);
+  for (std::uint32_t qq = m; qq > 1; qq >>= 1) {  // inverse undo
+    const std::uint32_t p = qq - 1;
+    for (int i = 0; i < D; ++i) {
+      if (x[i] & qq) {
+        x[0] ^= p;
+      } else {
+        const std::uint32_t t = (x[0] ^ x[i]) & p;
+        x[0] ^= t;
+        x[i] ^= t;
+      }
+    }
+  }
+  for (int i = 1; i < D; ++i) x[i] ^= x[i - 1];  // Gray encode
+  std::uint32_t t = 0;
+  for (std::uint32_t qq = m; qq > 1; qq >>= 1)
+    if (x[D - 1] & qq) t ^= qq - 1;
+  for (int i = 0; i < D; ++i) x[i] ^= t;
+  std::uint64_t key = 0;
+  for (int b = bits - 1; b >= 0; --b)
+    for (int i = 0; i < D; ++i) key = (key << 1) | ((x[i] >> b) & 1u);
+  return key;
+}
+
+namespace {
+
+template <int D>
+struct Grid {
+  double lo[D];
+  double scale[D];
+  int bits;
+};
+
+template <int D>
+Grid<D> make_grid(const double* coords, std::size_t n) {
+  Grid<D> g{};
+  g.bits = 63 / D;
+  double lo[D], hi[D];
+  for (int k = 0; k < D; ++k) {
+    lo[k] = INFINITY;
+    hi[k] = -INFINITY;
+  }
+  for (std::size_t i = 0; i < n; ++i)
+    for (int k = 0; k < D; ++k) {
+      const double v = coords[D * i + k];
+      if (!std::isfinite(v)) continue;
+      lo[k] = std::min(lo[k], v);
+      hi[k] = std::max(hi[k], v);
+    }
+  const double cells = double((std::uint64_t(1) << g.bits) - 1);
+  for (int k = 0; k < D; ++k) {
+    if (!(lo[k] <= hi[k])) lo[k] = hi[k] = 0;  // no finite value on this axis
+    g.lo[k] = lo[k];
+    // Halve both before subtracting so that the extent of a box spanning -DBL_MAX..DBL_MAX
+    // does not overflow.
+    const double half_extent = hi[k] / 2 - lo[k] / 2;
+    g.scale[k] = half_extent > 0 ? cells / 2 / half_extent : 0.0;
+  }
+  return g;
+}
+
+template <int D>
+std::uint64_t key_of(const Grid<D>& g, const double* p) {
+  std::uint32_t q[D];
+  const double max_cell = double((std::uint64_t(1) << g.bits) - 1);
+  for (int k = 0; k < D; ++k) {
+    double c = (p[k] / 2 - g.lo[k] / 2) * 2 * g.scale[k];
+    if (!(c >= 0)) c = 0;  // also catches NaN
+    if (c > max_cell) c = max_cell;
+    q[k] = std::uint32_t(c);
+  }
+  return hilbert_key<D>(q, g.bits);
+}
+
+template <int D>
+void hilbert_sort_range(const Grid<D>& g, const double* coords, Index* begin, Index* end,
+                        std::vector<std::pair<std::uint64_t, Index>>& scratch) {
+  const std::size_t m = std::size_t(end - begin);
+  scratch.resize(m);
+  for (std::size_t i = 0; i < m; ++i) scratch[i] = {key_of<D>(g, coords + std::size_t(D) * begin[i]), begin[i]};
+  std::sort(scratch.begin(), scratch.end());
+  for (std::size_t i = 0; i < m; ++i) begin[i] = scratch[i].second;
+}
+
+}  // namespace
+
+template <int D>
+std::vector<Index> spatial_sort(const double* coords, std::size_t n, const SpatialSortOptions& options) {
+  std::vector<Index> order(n);
+  std::iota(order.begin(), order.end(), Index(0));
+  if (n < 2) return order;
+  const Grid<D> g = make_grid<D>(coords, n);
+  std::vector<std::pair<std::uint64_t, Index>> scratch;
+  if (!options.brio) {
+    hilbert_sort_range<D>(g, coords, order.data(), order.data() + n, scratch);
+    return order;
+  }
+  std::mt19937_64 rng(options.seed);
+  std::shuffle(order.begin(), order.end(), rng);
+  // Rounds from the last (largest) to the first: [0, n*r^k) ... [n*r, n).
+  const double ratio = std::clamp(options.round_ratio, 0.0, 0.9);
+  std::size_t end = n;
+  while (end > 0) {
+    std::size_t begin = end > options.min_round ? std::size_t(double(end) * ratio) : 0;
+    if (begin >= end) begin = 0;
+    hilbert_sort_range<D>(g, coords, order.data() + begin, order.data() + end, scratch);
+    end = begin;
+  }
+  return order;
+}
+
+template std::uint64_t hilbert_key<2>(const std::uint32_t (&)[2], int);
+template std::uint64_t hilbert_key<3>(const std::uint32_t (&)[3], int);
+template std::uint64_t hilbert_key<4>(const std::uint32_t (&)[4], int);
+template std::vector<Index> spatial_sort<2>(const double*, std::size_t, const SpatialSortOptions&);
+template std::vector<Index> spatial_sort<3>(const double*, std::size_t, const SpatialSortOptions&);
+template std::vector<Index> spatial_sort<4>(const double*, std::size_t, const SpatialSortOptions&);
+
+}  // namespace tessera::delaunay

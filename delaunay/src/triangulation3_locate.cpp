@@ -1,0 +1,183 @@
+// SPDX-License-Identifier: MIT
+// Triangulation3: point location by visibility walk (Devillers, Pion, Teillaud, "Walking in a
+// triangulation", IJFCS 2002) and nearest-vertex queries. Anatomy: delaunay/anatomy.h.
+#include <algorithm>
+
+#include "tessera/common/error.h"
+#include "tessera/delaunay/triangulation3.h"
+#include "tessera/kernel/predicates.h"
+#include "triangulation3_filters.h"
+
+namespace tessera::delaunay {
+
+namespace kp = tessera::kernel;
+
+namespace {
+/// Bound on the plain-double walk; past it the exact walk takes over from where it stopped.
+constexpr int INEXACT_WALK_STEPS = 2500;
+
+inline std::uint64_t xorshift(std::uint64_t& s) {
+  s ^= s << 13;
+  s ^= s >> 7;
+  s ^= s << 17;
+  return s;
+}
+}  // namespace
+
+Index Triangulation3::random_cell_hint_() const {
+  if (last_cell_ != NONE && last_cell_ < cell_capacity() && is_cell_alive(last_cell_))
+    return last_cell_;
+  for (Index c = 0; c < cell_capacity(); ++c)
+    if (is_cell_alive(c)) return c;
+  return NONE;
+}
+
+Index Triangulation3::walk_inexact_(const Point3& p, Index c) const {
+  // Plain doubles, no guarantee: may stop early or wander; the exact walk checks and finishes.
+  Index prev = NONE;
+  std::uint64_t steps = 0;
+  for (int step = 0; step < INEXACT_WALK_STEPS; ++step) {
+    const Index* cv = &cell_vertex_[4 * c];
+    int inf = -1;
+    for (int k = 0; k < 4; ++k)
+      if (cv[k] == INFINITE_VERTEX) inf = k;
+    if (inf >= 0) {
+      if (prev != NONE) break;  // stepped out of the hull: let the exact walk confirm
+      prev = c;
+      c = cell_neighbor_[4 * c + Index(inf)] >> 2;
+      continue;
+    }
+    const Point3* q[4] = {&points_[cv[0]], &points_[cv[1]], &points_[cv[2]], &points_[cv[3]]};
+    const int start = int(xorshift(rng_) & 3u);
+    bool moved = false;
+    for (int i = 0; i < 4; ++i) {
+      const int k = (start + i) & 3;
+      const Index n = cell_neighbor_[4 * c + Index(k)] >> 2;
+      if (n == prev) continue;
+      const Point3* save = q[k];
+      q[k] = &p;
+      const double o = detail::orient3d_value(*q[0], *q[1], *q[2], *q[3]);
+      q[k] = save;
+      if (o < 0) {
+        prev = c;
+        c = n;
+        moved = true;
+        break;
+      }
+    }
+    ++steps;
+    if (!moved) break;
+  }
+  counters_.walk_steps += steps;
+  return c;
+}
+
+Location Triangulation3::locate_(const Point3& p, Index hint) const {
+  Location loc;
+  if (!built_) return loc;
+  Index c = (hint != NONE && hint < cell_capacity() && is_cell_alive(hint)) ? hint
+                                                                            : random_cell_hint_();
+  c = walk_inexact_(p, c);
+  Index prev = NONE;
+  for (std::uint64_t step = 0;; ++step) {
+    ++counters_.walk_steps;
+    const Index* cv = &cell_vertex_[4 * c];
+    int inf = -1;
+    for (int k = 0; k < 4; ++k)
+      if (cv[k] == INFINITE_VERTEX) inf = k;
+    if (inf >= 0) {
+      Point3 q[4];
+      for (int k = 0; k < 4; ++k) q[k] = k == inf ? p : points_[cv[k]];
+      if (orient_(q[0], q[1], q[2], q[3]) == Sign::POSITIVE) {
+        loc.cell = c;
+        loc.type = LocateType::outside_hull;
+        return loc;
+      }
+      prev = NONE;  // the finite side may have p on this facet's plane: test it there
+      c = cell_neighbor_[4 * c + Index(inf)] >> 2;
+      continue;
+    }
+    const Point3* q[4] = {&points_[cv[0]], &points_[cv[1]], &points_[cv[2]], &points_[cv[3]]};
+    const int start = int(xorshift(rng_) & 3u);
+    int zeros = 0, zk[4] = {-1, -1, -1, -1};
+    bool moved = false;
+    for (int i = 0; i < 4; ++i) {
+      const int k = (start + i) & 3;
+      const Index n = cell_neighbor_[4 * c + Index(k)] >> 2;
+      if (n == prev) continue;  // we crossed it strictly: p is on this side
+      const Point3* save = q[k];
+      q[k] = &p;
+      const Sign o = orient_(*q[0], *q[1], *q[2], *q[3]);
+      q[k] = save;
+      if (o == Sign::NEGATIVE) {
+        if (is_infinite_cell(n)) {
+          loc.cell = n;
+          loc.type = LocateType::outside_hull;
+          return loc;
+        }
+        prev = c;
+        c = n;
+        moved = true;
+        break;
+      }
+      if (o == Sign::ZERO) zk[zeros++] = k;
+    }
+    if (moved) continue;
+    loc.cell = c;
+    if (zeros == 0) {
+      loc.type = LocateType::in_cell;
+    } else if (zeros == 1) {
+      loc.type = LocateType::on_facet;
+      loc.li = zk[0];
+    } else {
+      // The vertices not opposite a zero facet are those of the edge (2 zeros) or the vertex (3).
+      int rest[4], nr = 0;
+      for (int k = 0; k < 4; ++k)
+        if (k != zk[0] && k != zk[1] && k != zk[2]) rest[nr++] = k;
+      if (zeros == 2) {
+        loc.type = LocateType::on_edge;
+        loc.li = rest[0];
+        loc.lj = rest[1];
+      } else {
+        TESSERA_ASSERT_MSG(zeros == 3, "Triangulation3::locate: flat cell");
+        loc.type = LocateType::on_vertex;
+        loc.li = rest[0];
+      }
+    }
+    return loc;
+  }
+}
+
+Location Triangulation3::locate(const Point3& p, Index hint) const { return locate_(p, hint); }
+
+Index Triangulation3::nearest_vertex(const Point3& p, Index hint) const {
+  if (!built_) return NONE;
+  const Location loc = locate_(p, hint);
+  // Start from the nearest finite vertex of the located cell, then descend greedily: in a
+  // Delaunay triangulation a vertex that is nearer to p than all its neighbours is the nearest
+  // vertex (its Voronoi cell contains p). For a regular triangulation this is the nearest vertex
+  // among the local minima reached, which is still exact for Delaunay inputs.
+  Index best = NONE;
+  for (int k = 0; k < 4; ++k) {
+    const Index u = cell_vertex_[4 * loc.cell + Index(k)];
+    if (u == INFINITE_VERTEX) continue;
+    if (best == NONE || kp::compare_squared_distance(p, points_[u], points_[best]) == Sign::NEGATIVE)
+      best = u;
+  }
+  std::vector<Index> nb;
+  bool improved = true;
+  while (improved) {
+    improved = false;
+    adjacent_vertices(best, nb);
+    for (const Index u : nb) {
+      if (u == INFINITE_VERTEX) continue;
+      if (kp::compare_squared_distance(p, points_[u], points_[best]) == Sign::NEGATIVE) {
+        best = u;
+        improved = true;
+      }
+    }
+  }
+  return best;
+}
+
+}  // namespace tessera::delaunay

@@ -1,0 +1,144 @@
+// SPDX-License-Identifier: MIT
+/// \file
+/// Triangulation4: counters, cell lists and the Voronoi (power diagram) dual: circumcenters and
+/// dual edges of 3-facets. Constructions are in double precision.
+
+#include <cmath>
+#include <utility>
+
+#include "tessera/common/error.h"
+#include "tessera/delaunay/triangulation4.h"
+
+namespace tessera::delaunay {
+
+namespace {
+
+/// Solves the 4x4 system A x = b by Gaussian elimination with partial pivoting. Returns false
+/// when a pivot is exactly zero (degenerate cell; cannot happen for a positive cell unless the
+/// system underflows).
+bool solve4(double a[4][4], double b[4], double x[4]) {
+  for (int col = 0; col < 4; ++col) {
+    int piv = col;
+    for (int r = col + 1; r < 4; ++r)
+      if (std::fabs(a[r][col]) > std::fabs(a[piv][col])) piv = r;
+    if (a[piv][col] == 0.0) return false;
+    if (piv != col) {
+      for (int k = 0; k < 4; ++k) std::swap(a[piv][k], a[col][k]);
+      std::swap(b[piv], b[col]);
+    }
+    for (int r = col + 1; r < 4; ++r) {
+      const double m = a[r][col] / a[col][col];
+      for (int k = col; k < 4; ++k) a[r][k] -= m * a[col][k];
+      b[r] -= m * b[col];
+    }
+  }
+  for (int r = 3; r >= 0; --r) {
+    double s = b[r];
+    for (int k = r + 1; k < 4; ++k) s -= a[r][k] * x[k];
+    x[r] = s / a[r][r];
+  }
+  return true;
+}
+
+double det3(const double m[3][3]) {
+  return m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) -
+         m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
+         m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
+}
+
+}  // namespace
+
+Triangulation4Stats Triangulation4::stats() const {
+  Triangulation4Stats s;
+  s.input_points = pts_.size();
+  s.vertices = num_live_;
+  s.hidden_points = num_hidden_;
+  s.duplicates = num_duplicates_;
+  s.pending = built_ ? 0 : pts_.size();
+  s.cells = num_cells_;
+  s.finite_cells = num_cells_ - num_infinite_cells_;
+  return s;
+}
+
+std::vector<std::array<Index, 5>> Triangulation4::finite_cells() const {
+  std::vector<std::array<Index, 5>> out;
+  out.reserve(num_cells_ - num_infinite_cells_);
+  for_each_finite_cell([&](Index c) { out.push_back(cell(c)); });
+  return out;
+}
+
+Point4 Triangulation4::circumcenter(Index c) const {
+  TESSERA_ASSERT_MSG(!is_free(c) && !is_infinite(c),
+                     "Triangulation4::circumcenter: needs a finite live cell");
+  const Index* cv = cell_ptr(c);
+  const Point4& p0 = pts_[cv[0]];
+  const double w0 = iweight(cv[0]);
+  double a[4][4], b[4], x[4];
+  for (int i = 0; i < 4; ++i) {
+    const Point4& pi = pts_[cv[i + 1]];
+    double n2 = 0;
+    for (int k = 0; k < 4; ++k) {
+      const double d = pi[k] - p0[k];
+      a[i][k] = 2 * d;
+      n2 += d * d;
+    }
+    b[i] = n2 - iweight(cv[i + 1]) + w0;
+  }
+  const bool ok = solve4(a, b, x);
+  TESSERA_ASSERT_MSG(ok, "Triangulation4::circumcenter: singular cell");
+  return Point4{{p0[0] + x[0], p0[1] + x[1], p0[2] + x[2], p0[3] + x[3]}};
+}
+
+DualEdge4 Triangulation4::dual(const Facet4& facet) const {
+  Index c = facet.cell;
+  int f = facet.index;
+  TESSERA_ASSERT_MSG(!is_free(c), "Triangulation4::dual: free cell");
+  if (is_infinite(c)) {
+    TESSERA_ASSERT_MSG(vertex(c, f) == INFINITE_VERTEX4,
+                       "Triangulation4::dual: the facet contains the infinite vertex");
+    const Index n = neighbor(c, f);
+    f = mirror_index(c, f);
+    c = n;
+  }
+  DualEdge4 e;
+  e.source = circumcenter(c);
+  const Index n = neighbor(c, f);
+  if (!is_infinite(n)) {
+    e.target = circumcenter(n);
+    return e;
+  }
+  // Hull facet: the ray leaves along the outward normal of the facet's 3-flat, i.e. the
+  // generalized cross product of three edge vectors, turned away from the cell's own vertex f.
+  e.is_ray = true;
+  const Index* cv = cell_ptr(c);
+  Index fv[4];
+  int m = 0;
+  for (int k = 0; k < 5; ++k)
+    if (k != f) fv[m++] = cv[k];
+  const Point4& o = pts_[fv[0]];
+  double r[3][4];
+  for (int i = 0; i < 3; ++i)
+    for (int k = 0; k < 4; ++k) r[i][k] = pts_[fv[i + 1]][k] - o[k];
+  Point4 nrm;
+  for (int col = 0; col < 4; ++col) {
+    double minor[3][3];
+    for (int i = 0; i < 3; ++i) {
+      int mk = 0;
+      for (int k = 0; k < 4; ++k)
+        if (k != col) minor[i][mk++] = r[i][k];
+    }
+    nrm[col] = ((col % 2) ? -1.0 : 1.0) * det3(minor);
+  }
+  const Point4& apex = pts_[cv[f]];
+  double side = 0, len = 0;
+  for (int k = 0; k < 4; ++k) {
+    side += nrm[k] * (apex[k] - o[k]);
+    len += nrm[k] * nrm[k];
+  }
+  len = std::sqrt(len);
+  const double s = (side > 0 ? -1.0 : 1.0) / (len > 0 ? len : 1.0);
+  for (int k = 0; k < 4; ++k) e.target[k] = s * nrm[k];
+  return e;
+}
+
+}  // namespace tessera::delaunay

@@ -1,0 +1,83 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// \file
+/// Per-predicate statistics: calls, filter failures, exact evaluations, perturbation decisions
+/// (design guide, "Predicates": "counters ... are cheap and always there").
+///
+/// Cost model: every thread owns a block of counters reached through one `thread_local` pointer
+/// (initial-exec TLS model: one %fs-relative load). A counter is bumped with a relaxed atomic
+/// load and a relaxed atomic store (plain `mov`/`add`/`mov`, no lock prefix): only the owning
+/// thread writes its block, readers from other threads see a possibly slightly stale but
+/// untorn value. Blocks are registered under a mutex on a thread's first predicate call and are
+/// never freed while the process runs (a block of an exited thread is recycled by the next new
+/// thread, keeping its counts), so predicate_stats() sums live and exited threads alike.
+
+#include <atomic>
+#include <cstdint>
+
+namespace tessera::kernel {
+
+/// Identifies one predicate family. `_perturbed` variants count under their base family.
+enum class PredicateId : std::uint8_t {
+  orient3d,
+  insphere,
+  power_test3,
+  orient4d,
+  insphere4,
+  power_test4,
+  coplanar_orient,
+  coplanar_circle,
+  coplanar_power,
+  compare_distance,   ///< compare_squared_distance and compare_power_distance
+  diametric_sphere,
+  cohyperplanar_orient,
+  cohyperplanar_sphere,
+  cohyperplanar_power,
+  count
+};
+
+/// Counters of one predicate family.
+struct PredicateCounters {
+  std::uint64_t calls = 0;            ///< public calls
+  std::uint64_t filter_failures = 0;  ///< calls the floating-point filter could not decide
+  std::uint64_t exact = 0;            ///< exact (GMP) evaluations
+  std::uint64_t perturbed = 0;        ///< answers decided by symbolic perturbation
+};
+
+/// Stable lower-case name ("orient3d", "insphere", ...), used as JSON key by the tools.
+const char* predicate_name(PredicateId id);
+
+/// Counters of `id` summed over all threads, live and exited.
+PredicateCounters predicate_stats(PredicateId id);
+
+/// Sets every counter of every thread to zero. Counts made concurrently by other threads while
+/// this runs may survive the reset.
+void reset_predicate_stats();
+
+namespace detail {
+
+/// Which counter of a family.
+enum class CounterKind : std::uint8_t { calls, filter_failures, exact, perturbed };
+
+/// One thread's counters, cache-line aligned so that threads never share a line.
+struct alignas(64) ThreadPredicateCounters {
+  std::atomic<std::uint64_t> v[std::size_t(PredicateId::count)][4];
+};
+
+/// This thread's block, nullptr before its first predicate call.
+[[gnu::tls_model("initial-exec")]] extern thread_local ThreadPredicateCounters*
+    tl_predicate_counters;
+
+/// Allocates (or recycles) and registers this thread's block; called once per thread.
+[[gnu::cold, gnu::noinline]] ThreadPredicateCounters* register_predicate_thread();
+
+/// Adds one to counter `k` of `id` for the calling thread (no lock-prefixed instruction).
+inline void count(PredicateId id, CounterKind k) {
+  ThreadPredicateCounters* b = tl_predicate_counters;
+  if (b == nullptr) [[unlikely]] b = register_predicate_thread();
+  std::atomic<std::uint64_t>& c = b->v[std::size_t(id)][std::size_t(k)];
+  c.store(c.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
+}
+
+}  // namespace detail
+}  // namespace tessera::kernel

@@ -1,0 +1,69 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// \file
+/// Oracle of a labeled 3D image (CGAL's Labeled_mesh_domain_3 over a segmented image, with the
+/// nearest-voxel label function). Voxel (i, j, k) is the box of size `spacing` centred at
+/// origin + (i sx, j sy, k sz); label(p) is the label of the voxel containing p (half-open:
+/// a point on a face between two voxels gets the voxel with the larger index), 0 outside the
+/// image. The boundary is the union of the voxel faces across which the label changes (and the
+/// image border faces of nonzero voxels); the patch of an interface between labels a and b is
+/// pair_patch_id(a, b).
+///
+/// intersect(a, b) walks the voxels the segment passes through, in order (3D DDA, Amanatides &
+/// Woo 1987), and returns the first voxel face where the label changes. This is the limit of a
+/// bisection on labels made exact: the point lies on the face (up to the rounding of one
+/// division, far below accuracy()), and no crossing is missed, however thin the structures:
+/// label changes inside a voxel do not exist for this label function. When the segment passes
+/// exactly through a voxel edge or corner, all tied axes are stepped at once.
+///
+/// initial_points(n): every 6-connected component of every label (label-0 cavities included;
+/// the label-0 region connected to the image border, the outside, excluded) gets one point: the
+/// centre of the lower-z face of its first voxel in x-fastest order. No voxel of the component
+/// lies below that face, so the face is on the component's outer boundary, and the point is
+/// exactly on the domain boundary. Then farthest-point sampling over (at most 20000 sampled)
+/// boundary face centres adds points up to n. Memory: 4 bytes per voxel during the call.
+
+#include <cstdint>
+#include <vector>
+
+#include "tessera/common/mesh_data.h"
+#include "tessera/oracles/oracle.h"
+
+namespace tessera::oracles {
+
+/// Options of LabelImageOracle.
+struct LabelImageOptions {
+  double relative_accuracy = 1e-6;  ///< the accuracy() reported (the points are much better)
+};
+
+/// Labeled-image oracle (see the file comment).
+class LabelImageOracle final : public Oracle {
+ public:
+  /// Takes the image (moved or copied). Throws InvalidInput for empty or inconsistent sizes,
+  /// spacing <= 0, non-finite origin, a negative label, a label > 46340 (patch ids), and
+  /// "nothing to mesh: image has no nonzero label".
+  explicit LabelImageOracle(LabelImage image, const LabelImageOptions& options = {});
+
+  Box3 bbox() const override { return box_; }
+  Sphere3 bounding_sphere() const override { return sphere_; }
+  double accuracy() const override { return options_.relative_accuracy * sphere_.radius; }
+  /// See the file comment. `component` numbers the label components (not boundary components:
+  /// two label components may share one connected boundary).
+  std::vector<InitialPoint> initial_points(std::size_t n_hint) const override;
+  int label(const Point3& p) const override;
+  std::optional<Intersection> intersect(const Point3& a, const Point3& b) const override;
+
+  /// Distinct nonzero labels present, ascending.
+  const std::vector<int>& labels() const { return labels_; }
+  /// The image.
+  const LabelImage& image() const { return image_; }
+
+ private:
+  LabelImage image_;
+  LabelImageOptions options_;
+  Box3 box_;
+  Sphere3 sphere_;
+  std::vector<int> labels_;
+};
+
+}  // namespace tessera::oracles

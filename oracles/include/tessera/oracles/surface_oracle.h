@@ -1,0 +1,90 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// \file
+/// Oracle of the solid bounded by closed triangle surfaces (CGAL's Polyhedral_mesh_domain_3).
+///
+/// Construction validates the input and throws InvalidInput naming the element:
+/// vertex index out of range, non-finite coordinate, degenerate triangle (repeated or collinear
+/// vertices), open boundary edge (one triangle), non-manifold edge (> 2 triangles), inconsistent
+/// orientation (two triangles run through an edge in the same direction), and self-intersection
+/// (two triangles that share no vertex and meet, two sharing one vertex that meet elsewhere, two
+/// sharing an edge that fold onto each other), found with an AABB tree and exact orient3d tests.
+/// Not checked: non-manifold vertices (two fans touching at a vertex).
+///
+/// Components: connected components of triangles through shared edges, numbered in order of
+/// their first triangle. Each component is a closed oriented surface; its orientation is taken
+/// from the sign of its volume (so inward-oriented input is accepted).
+///
+/// label(p) = number of components that enclose p (the winding number of p with every
+/// component oriented outward): 1 inside a single surface, 2 inside a surface nested in another,
+/// and so on; 0 outside. Exact for p off the surface: a ray from p to a far point in a
+/// pseudo-random direction is tested against every triangle with exact orient3d; if it meets an
+/// edge or a vertex or lies in a triangle's plane (decided exactly), another direction is tried.
+/// A point on the surface gets the label on the side the ray leaves it towards (one of the two
+/// adjacent labels).
+///
+/// intersect(a, b): first triangle met by the closed segment (exact decision; a segment lying in
+/// a triangle's plane is not reported by that triangle), point computed in double from the plane
+/// equation (a few ulps unless the segment is nearly parallel to the triangle); label_before =
+/// label(a), label_after = label just past the hit (exact), so a tangential touch has equal
+/// labels. patch = the input patch of the triangle if TriangleSurface::patches is given, else
+/// its component index; primitive = the triangle.
+
+#include <cstdint>
+#include <vector>
+
+#include "tessera/common/mesh_data.h"
+#include "tessera/oracles/aabb_tree.h"
+#include "tessera/oracles/oracle.h"
+
+namespace tessera::oracles {
+
+/// Options of SurfaceOracle.
+struct SurfaceOptions {
+  bool check_self_intersections = true;  ///< O(n log n) exact pair tests at construction
+  double relative_accuracy = 1e-6;       ///< the accuracy() reported (the point is much better)
+};
+
+/// Polyhedral-surface oracle (see the file comment).
+class SurfaceOracle final : public Oracle {
+ public:
+  /// Validates and indexes `surface` (copied). Throws InvalidInput (see the file comment).
+  explicit SurfaceOracle(TriangleSurface surface, const SurfaceOptions& options = {});
+
+  Box3 bbox() const override { return box_; }
+  Sphere3 bounding_sphere() const override { return sphere_; }
+  double accuracy() const override { return options_.relative_accuracy * sphere_.radius; }
+  /// One vertex of every component (components 0..k-1 in order), then vertices chosen by
+  /// farthest-point sampling over all vertices up to `n_hint` points. Every point is an input
+  /// vertex, hence exactly on the surface; every component gets a point by construction.
+  std::vector<InitialPoint> initial_points(std::size_t n_hint) const override;
+  int label(const Point3& p) const override;
+  std::optional<Intersection> intersect(const Point3& a, const Point3& b) const override;
+
+  /// Number of connected components.
+  int components() const { return n_components_; }
+  /// Component of triangle t.
+  int component_of(Index t) const { return component_[t]; }
+  /// The validated surface.
+  const TriangleSurface& surface() const { return surface_; }
+  /// The AABB tree over the triangles.
+  const AabbTree& tree() const { return tree_; }
+
+ private:
+  void validate_and_index();
+  void check_self_intersections() const;
+  /// Winding number of p (see label()); never fails (re-shoots on degeneracy).
+  int winding(const Point3& p) const;
+
+  TriangleSurface surface_;
+  SurfaceOptions options_;
+  AabbTree tree_;
+  std::vector<int> component_;    // per triangle
+  std::vector<int> orientation_;  // per component: +1 outward, -1 inward
+  int n_components_ = 0;
+  Box3 box_;
+  Sphere3 sphere_;
+  double far_ = 0;                // length of the label rays
+};
+
+}  // namespace tessera::oracles

@@ -1,0 +1,255 @@
+// SPDX-License-Identifier: MIT
+#include "tessera/oracles/label_image_oracle.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "tessera/common/error.h"
+
+namespace tessera::oracles {
+
+namespace {
+
+std::string voxel_name(std::size_t i, std::size_t j, std::size_t k) {
+  std::string s = "(";
+  s += std::to_string(i);
+  s += ", ";
+  s += std::to_string(j);
+  s += ", ";
+  s += std::to_string(k);
+  s += ")";
+  return s;
+}
+
+}  // namespace
+
+LabelImageOracle::LabelImageOracle(LabelImage image, const LabelImageOptions& options)
+    : image_(std::move(image)), options_(options) {
+  const auto& d = image_.dims;
+  if (d[0] == 0 || d[1] == 0 || d[2] == 0) throw InvalidInput("image: empty (a dimension is 0)");
+  if (image_.labels.size() != d[0] * d[1] * d[2])
+    throw InvalidInput("image: " + std::to_string(image_.labels.size()) + " labels for " +
+                       std::to_string(d[0]) + "x" + std::to_string(d[1]) + "x" + std::to_string(d[2]) +
+                       " voxels");
+  for (int i = 0; i < 3; ++i) {
+    if (!(image_.spacing[std::size_t(i)] > 0) || !std::isfinite(image_.spacing[std::size_t(i)]))
+      throw InvalidInput("image: voxel spacing must be finite and > 0");
+    if (!std::isfinite(image_.origin[std::size_t(i)])) throw InvalidInput("image: origin is not finite");
+  }
+  std::vector<char> seen(46341, 0);
+  for (std::size_t n = 0; n < image_.labels.size(); ++n) {
+    const std::int32_t l = image_.labels[n];
+    if (l < 0 || l > 46340) {
+      const std::size_t i = n % d[0], j = (n / d[0]) % d[1], k = n / (d[0] * d[1]);
+      throw InvalidInput("image: label " + std::to_string(l) + " at voxel " + voxel_name(i, j, k) +
+                         (l < 0 ? " is negative" : " exceeds 46340 (patch ids)"));
+    }
+    seen[std::size_t(l)] = 1;
+  }
+  for (int l = 1; l <= 46340; ++l)
+    if (seen[std::size_t(l)]) labels_.push_back(l);
+  if (labels_.empty()) throw InvalidInput("nothing to mesh: image has no nonzero label");
+  for (std::size_t i = 0; i < 3; ++i) {
+    box_.lo[i] = image_.origin[i] - 0.5 * image_.spacing[i];
+    box_.hi[i] = image_.origin[i] + (double(d[i]) - 0.5) * image_.spacing[i];
+  }
+  sphere_ = {0.5 * (box_.lo + box_.hi), 0.5 * distance(box_.lo, box_.hi) * (1 + 1e-12)};
+}
+
+int LabelImageOracle::label(const Point3& p) const {
+  std::size_t idx[3];
+  for (std::size_t i = 0; i < 3; ++i) {
+    const double u = std::floor((p[i] - image_.origin[i]) / image_.spacing[i] + 0.5);
+    if (!(u >= 0) || !(u < double(image_.dims[i]))) return 0;
+    idx[i] = std::size_t(u);
+  }
+  return image_.at(idx[0], idx[1], idx[2]);
+}
+
+std::optional<Intersection> LabelImageOracle::intersect(const Point3& a, const Point3& b) const {
+  // Voxel space: u = (p - origin) / spacing + 1/2, voxel i covers [i, i + 1).
+  Point3 ua, du;
+  for (std::size_t i = 0; i < 3; ++i) {
+    ua[i] = (a[i] - image_.origin[i]) / image_.spacing[i] + 0.5;
+    du[i] = (b[i] - a[i]) / image_.spacing[i];
+  }
+  const Box3 vbox{{0, 0, 0}, {double(image_.dims[0]), double(image_.dims[1]), double(image_.dims[2])}};
+  const auto span = clip_to_box(ua, ua + du, vbox, 0.0, 1.0);
+  if (!span) return std::nullopt;
+  const double t0 = span->first, t1 = span->second;
+  long v[3];
+  int step[3];
+  double tmax[3], tdelta[3];
+  const double inf = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < 3; ++i) {
+    const double u = ua[i] + t0 * du[i];
+    long c = long(std::floor(u));
+    c = std::clamp(c, 0L, long(image_.dims[i]) - 1);
+    v[i] = c;
+    if (du[i] > 0) {
+      step[i] = 1;
+      tmax[i] = (double(c + 1) - ua[i]) / du[i];
+      tdelta[i] = 1.0 / du[i];
+    } else if (du[i] < 0) {
+      step[i] = -1;
+      tmax[i] = (double(c) - ua[i]) / du[i];
+      tdelta[i] = -1.0 / du[i];
+    } else {
+      step[i] = 0;
+      tmax[i] = inf;
+      tdelta[i] = inf;
+    }
+  }
+  auto voxel_label = [&]() {
+    return int(image_.at(std::size_t(v[0]), std::size_t(v[1]), std::size_t(v[2])));
+  };
+  auto make = [&](double t, int before, int after) {
+    Intersection r;
+    r.t = t;
+    r.point = t == 1.0 ? b : a + t * (b - a);
+    r.patch = pair_patch_id(before, after);
+    r.label_before = before;
+    r.label_after = after;
+    return r;
+  };
+  int current = t0 > 0 ? 0 : label(a);
+  const int first = voxel_label();
+  if (first != current) {
+    if (t0 > 0) return make(t0, current, first);
+    current = first;  // `a` on a face, rounding: trust the walk from here
+  }
+  for (;;) {
+    const double t = std::min({tmax[0], tmax[1], tmax[2]});
+    if (t > t1) {
+      // Leaves the image (or ends) inside the current voxel.
+      if (t1 < 1.0 && current != 0) return make(t1, current, 0);
+      return std::nullopt;
+    }
+    bool out = false;
+    for (std::size_t i = 0; i < 3; ++i)
+      if (tmax[i] == t) {  // every tied axis at once (edge / corner crossing)
+        v[i] += step[i];
+        tmax[i] += tdelta[i];
+        if (v[i] < 0 || v[i] >= long(image_.dims[i])) out = true;
+      }
+    if (out) {
+      if (current != 0) return make(std::min(t, 1.0), current, 0);
+      return std::nullopt;
+    }
+    const int l = voxel_label();
+    if (l != current) return make(t, current, l);
+  }
+}
+
+std::vector<InitialPoint> LabelImageOracle::initial_points(std::size_t n_hint) const {
+  const auto& d = image_.dims;
+  const std::size_t n = image_.labels.size();
+  std::vector<std::uint32_t> comp(n, UINT32_MAX);
+  std::vector<std::size_t> queue;
+  std::vector<InitialPoint> out;
+  auto center = [&](std::size_t i, std::size_t j, std::size_t k) {
+    return Point3{image_.origin[0] + double(i) * image_.spacing[0],
+                  image_.origin[1] + double(j) * image_.spacing[1],
+                  image_.origin[2] + double(k) * image_.spacing[2]};
+  };
+  std::uint32_t ncomp = 0;
+  int seeds = 0;
+  std::vector<int> seed_of;  // label component -> its seed index, -1 for the outside
+  for (std::size_t s = 0; s < n; ++s) {
+    if (comp[s] != UINT32_MAX) continue;
+    const std::int32_t l = image_.labels[s];
+    const std::uint32_t id = ncomp++;
+    bool border = false;
+    queue.clear();
+    queue.push_back(s);
+    comp[s] = id;
+    for (std::size_t q = 0; q < queue.size(); ++q) {
+      const std::size_t x = queue[q];
+      const std::size_t i = x % d[0], j = (x / d[0]) % d[1], k = x / (d[0] * d[1]);
+      const std::size_t c[3] = {i, j, k};
+      const std::size_t stride[3] = {1, d[0], d[0] * d[1]};
+      for (std::size_t ax = 0; ax < 3; ++ax) {
+        if (c[ax] == 0 || c[ax] + 1 == d[ax]) border = true;
+        if (c[ax] > 0) {
+          const std::size_t y = x - stride[ax];
+          if (comp[y] == UINT32_MAX && image_.labels[y] == l) {
+            comp[y] = id;
+            queue.push_back(y);
+          }
+        }
+        if (c[ax] + 1 < d[ax]) {
+          const std::size_t y = x + stride[ax];
+          if (comp[y] == UINT32_MAX && image_.labels[y] == l) {
+            comp[y] = id;
+            queue.push_back(y);
+          }
+        }
+      }
+    }
+    seed_of.push_back(l == 0 && border ? -1 : seeds);
+    if (l == 0 && border) continue;  // the outside
+    // s is the component's first voxel: nothing of it below its lower-z face.
+    const std::size_t i = s % d[0], j = (s / d[0]) % d[1], k = s / (d[0] * d[1]);
+    Point3 p = center(i, j, k);
+    p.z -= 0.5 * image_.spacing[2];
+    out.push_back({p, seeds++});
+  }
+  // Extras: farthest-point sampling over a strided sample of boundary faces (lower faces along
+  // each axis between different labels, plus the image border).
+  if (out.size() < n_hint) {
+    auto inside = [&](long i, long j, long k) {
+      return i >= 0 && j >= 0 && k >= 0 && i < long(d[0]) && j < long(d[1]) && k < long(d[2]);
+    };
+    auto label_or0 = [&](long i, long j, long k) -> int {
+      if (!inside(i, j, k)) return 0;
+      return image_.at(std::size_t(i), std::size_t(j), std::size_t(k));
+    };
+    // Seed index of the label component of voxel (i, j, k); -1 outside / for the outside.
+    auto seed_at = [&](long i, long j, long k) -> int {
+      if (!inside(i, j, k)) return -1;
+      return seed_of[comp[image_.index(std::size_t(i), std::size_t(j), std::size_t(k))]];
+    };
+    std::size_t count = 0;
+    for (int pass = 0; pass < 2; ++pass) {
+      const std::size_t stride = pass == 0 ? 1 : std::max<std::size_t>(1, count / 20000);
+      std::size_t seen = 0;
+      std::vector<Point3> cand;
+      std::vector<int> cand_comp;
+      for (long k = 0; k <= long(d[2]); ++k)
+        for (long j = 0; j <= long(d[1]); ++j)
+          for (long i = 0; i <= long(d[0]); ++i) {
+            const int here = label_or0(i, j, k);
+            const long nb[3][3] = {{i - 1, j, k}, {i, j - 1, k}, {i, j, k - 1}};
+            for (int ax = 0; ax < 3; ++ax) {
+              if (here == label_or0(nb[ax][0], nb[ax][1], nb[ax][2])) continue;
+              if (pass == 0) {
+                ++count;
+                continue;
+              }
+              if (seen++ % stride) continue;
+              Point3 p = center(std::size_t(i), std::size_t(j), std::size_t(k));
+              // center() of an index one past the end is still the right arithmetic point.
+              p[std::size_t(ax)] -= 0.5 * image_.spacing[std::size_t(ax)];
+              cand.push_back(p);
+              const int sa = seed_at(i, j, k);
+              cand_comp.push_back(sa >= 0 ? sa : seed_at(nb[ax][0], nb[ax][1], nb[ax][2]));
+            }
+          }
+      if (pass == 0) continue;
+      std::vector<double> dist(cand.size(), std::numeric_limits<double>::infinity());
+      for (const auto& o : out)
+        for (std::size_t c = 0; c < cand.size(); ++c) dist[c] = std::min(dist[c], squared_distance(cand[c], o.point));
+      while (out.size() < n_hint && !cand.empty()) {
+        const std::size_t far = std::size_t(std::max_element(dist.begin(), dist.end()) - dist.begin());
+        if (!(dist[far] > 0)) break;
+        out.push_back({cand[far], cand_comp[far]});
+        for (std::size_t c = 0; c < cand.size(); ++c) dist[c] = std::min(dist[c], squared_distance(cand[c], cand[far]));
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace tessera::oracles

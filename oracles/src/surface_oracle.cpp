@@ -1,0 +1,326 @@
+// SPDX-License-Identifier: MIT
+// Polyhedral-surface oracle. Self-intersection test for two triangles (v,a,b), (v,c,d) sharing
+// only v: their intersection is convex and contains v; any other common point x makes the segment
+// vx common to both; walking from v along it we leave one triangle through its boundary, either
+// through its edge opposite v (that edge then meets the other triangle) or at a vertex end of a
+// shared-direction edge (which is on the opposite edge too). So testing both opposite edges
+// against the other triangle is exact and complete.
+#include "tessera/oracles/surface_oracle.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <string>
+
+#include "tessera/common/error.h"
+#include "tessera/kernel/predicates.h"
+#include "tessera/oracles/triangle_tests.h"
+
+namespace tessera::oracles {
+
+using kernel::orient3d;
+
+namespace {
+
+std::string edge_name(Index a, Index b) {
+  return "(" + std::to_string(std::min(a, b)) + ", " + std::to_string(std::max(a, b)) + ")";
+}
+
+/// Deterministic pseudo-random unit direction number k (splitmix64).
+Point3 ray_direction(std::uint64_t k) {
+  auto next = [&k]() {
+    std::uint64_t z = (k += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    z ^= z >> 31;
+    return double(z >> 11) * 0x1.0p-53 * 2.0 - 1.0;
+  };
+  for (;;) {
+    const Point3 d{next(), next(), next()};
+    const double n = norm(d);
+    if (n > 0.1 && n <= 1.0) return (1.0 / n) * d;
+  }
+}
+
+struct HalfEdge {
+  Index lo, hi, tri;
+  bool forward;  // runs lo -> hi in its triangle
+};
+
+}  // namespace
+
+SurfaceOracle::SurfaceOracle(TriangleSurface surface, const SurfaceOptions& options)
+    : surface_(std::move(surface)), options_(options) {
+  validate_and_index();
+  if (options_.check_self_intersections) check_self_intersections();
+}
+
+void SurfaceOracle::validate_and_index() {
+  const auto& V = surface_.vertices;
+  const auto& T = surface_.triangles;
+  if (T.empty()) throw InvalidInput("surface: no triangles");
+  if (!surface_.patches.empty() && surface_.patches.size() != T.size())
+    throw InvalidInput("surface: " + std::to_string(surface_.patches.size()) + " patch ids for " +
+                       std::to_string(T.size()) + " triangles");
+  for (std::size_t v = 0; v < V.size(); ++v)
+    if (!is_finite(V[v])) throw InvalidInput("surface: vertex " + std::to_string(v) + " has a non-finite coordinate");
+  for (std::size_t t = 0; t < T.size(); ++t) {
+    const auto& tri = T[t];
+    for (Index v : tri)
+      if (v >= V.size())
+        throw InvalidInput("surface: triangle " + std::to_string(t) + " has vertex index " +
+                           std::to_string(v) + " out of range (" + std::to_string(V.size()) + " vertices)");
+    if (tri[0] == tri[1] || tri[1] == tri[2] || tri[0] == tri[2])
+      throw InvalidInput("surface: triangle " + std::to_string(t) + " is degenerate (repeated vertex)");
+    if (kernel::coplanar_orient(V[tri[0]], V[tri[1]], V[tri[2]]) == Sign::ZERO)
+      throw InvalidInput("surface: triangle " + std::to_string(t) + " is degenerate (collinear vertices " +
+                         std::to_string(tri[0]) + ", " + std::to_string(tri[1]) + ", " +
+                         std::to_string(tri[2]) + ")");
+  }
+  // Edges: every undirected edge in exactly two triangles, run in opposite directions.
+  std::vector<HalfEdge> he;
+  he.reserve(3 * T.size());
+  for (std::size_t t = 0; t < T.size(); ++t)
+    for (int k = 0; k < 3; ++k) {
+      const Index a = T[t][std::size_t(k)], b = T[t][std::size_t((k + 1) % 3)];
+      he.push_back({std::min(a, b), std::max(a, b), Index(t), a < b});
+    }
+  std::sort(he.begin(), he.end(), [](const HalfEdge& x, const HalfEdge& y) {
+    return x.lo != y.lo ? x.lo < y.lo : (x.hi != y.hi ? x.hi < y.hi : x.tri < y.tri);
+  });
+  std::vector<Index> parent(T.size());
+  std::iota(parent.begin(), parent.end(), Index(0));
+  auto find = [&](Index x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  for (std::size_t i = 0; i < he.size();) {
+    std::size_t j = i;
+    while (j < he.size() && he[j].lo == he[i].lo && he[j].hi == he[i].hi) ++j;
+    const std::size_t n = j - i;
+    if (n == 1)
+      throw InvalidInput("surface: open boundary edge " + edge_name(he[i].lo, he[i].hi) +
+                         " (only in triangle " + std::to_string(he[i].tri) + ")");
+    if (n > 2) {
+      std::string list;
+      for (std::size_t k = i; k < j && k < i + 6; ++k) list += (k > i ? ", " : "") + std::to_string(he[k].tri);
+      throw InvalidInput("surface: non-manifold edge " + edge_name(he[i].lo, he[i].hi) + " shared by " +
+                         std::to_string(n) + " triangles (" + list + (n > 6 ? ", ..." : "") + ")");
+    }
+    if (he[i].forward == he[i + 1].forward)
+      throw InvalidInput("surface: inconsistent orientation at edge " + edge_name(he[i].lo, he[i].hi) +
+                         " between triangles " + std::to_string(he[i].tri) + " and " +
+                         std::to_string(he[i + 1].tri));
+    const Index a = find(he[i].tri), b = find(he[i + 1].tri);
+    if (a != b) parent[std::max(a, b)] = std::min(a, b);
+    i = j;
+  }
+  // Components in order of their first triangle, and their orientation from the volume sign.
+  component_.assign(T.size(), -1);
+  std::vector<int> comp_of_root(T.size(), -1);
+  n_components_ = 0;
+  for (std::size_t t = 0; t < T.size(); ++t) {
+    const Index r = find(Index(t));
+    if (comp_of_root[r] < 0) comp_of_root[r] = n_components_++;
+    component_[t] = comp_of_root[r];
+  }
+  std::vector<double> volume(std::size_t(n_components_), 0.0);
+  const Point3 ref = V[T[0][0]];  // translate for accuracy
+  for (std::size_t t = 0; t < T.size(); ++t) {
+    const Point3 a = V[T[t][0]] - ref, b = V[T[t][1]] - ref, c = V[T[t][2]] - ref;
+    volume[std::size_t(component_[t])] += dot(a, cross(b, c));
+  }
+  orientation_.assign(std::size_t(n_components_), 1);
+  for (int c = 0; c < n_components_; ++c) orientation_[std::size_t(c)] = volume[std::size_t(c)] < 0 ? -1 : 1;
+
+  // Bounding box and sphere of the used vertices; the tree.
+  std::vector<Box3> boxes(T.size());
+  box_ = {V[T[0][0]], V[T[0][0]]};
+  for (std::size_t t = 0; t < T.size(); ++t) {
+    Box3 b{V[T[t][0]], V[T[t][0]]};
+    for (Index v : T[t])
+      for (std::size_t i = 0; i < 3; ++i) {
+        b.lo[i] = std::min(b.lo[i], V[v][i]);
+        b.hi[i] = std::max(b.hi[i], V[v][i]);
+      }
+    boxes[t] = b;
+    for (std::size_t i = 0; i < 3; ++i) {
+      box_.lo[i] = std::min(box_.lo[i], b.lo[i]);
+      box_.hi[i] = std::max(box_.hi[i], b.hi[i]);
+    }
+  }
+  const double diag = distance(box_.lo, box_.hi);
+  sphere_ = {0.5 * (box_.lo + box_.hi), 0.5 * diag * (1 + 1e-12)};
+  double scale = diag;
+  for (std::size_t i = 0; i < 3; ++i) scale = std::max({scale, std::abs(box_.lo[i]), std::abs(box_.hi[i])});
+  far_ = 4.0 * diag + 1.0;
+  // Boxes are enlarged far beyond the rounding error of the slab test (~1e-15 relative).
+  tree_.build(boxes, 1e-9 * scale);
+}
+
+void SurfaceOracle::check_self_intersections() const {
+  const auto& V = surface_.vertices;
+  const auto& T = surface_.triangles;
+  for (std::size_t i = 0; i < T.size(); ++i) {
+    const auto& ti = T[i];
+    Box3 b{V[ti[0]], V[ti[0]]};
+    for (Index v : ti)
+      for (std::size_t k = 0; k < 3; ++k) {
+        b.lo[k] = std::min(b.lo[k], V[v][k]);
+        b.hi[k] = std::max(b.hi[k], V[v][k]);
+      }
+    tree_.query_box(b, [&](Index j) {
+      if (j <= i) return true;
+      const auto& tj = T[j];
+      int shared = 0;
+      int si[3], sj[3];  // positions of shared vertices in ti / tj
+      for (int x = 0; x < 3; ++x)
+        for (int y = 0; y < 3; ++y)
+          if (ti[std::size_t(x)] == tj[std::size_t(y)]) {
+            si[shared] = x;
+            sj[shared] = y;
+            ++shared;
+          }
+      bool meet = false;
+      if (shared == 0) {
+        meet = triangles_meet(V[ti[0]], V[ti[1]], V[ti[2]], V[tj[0]], V[tj[1]], V[tj[2]]);
+      } else if (shared == 1) {
+        const Point3& v = V[ti[std::size_t(si[0])]];
+        meet = triangles_meet_beyond_vertex(v, V[ti[std::size_t((si[0] + 1) % 3)]],
+                                            V[ti[std::size_t((si[0] + 2) % 3)]],
+                                            V[tj[std::size_t((sj[0] + 1) % 3)]],
+                                            V[tj[std::size_t((sj[0] + 2) % 3)]]);
+      } else if (shared == 2) {
+        const int oi = 3 - si[0] - si[1], oj = 3 - sj[0] - sj[1];
+        meet = triangles_overlap_beyond_edge(V[ti[std::size_t(si[0])]], V[ti[std::size_t(si[1])]],
+                                             V[ti[std::size_t(oi)]], V[tj[std::size_t(oj)]]);
+      } else {
+        meet = true;  // the same three vertices twice
+      }
+      if (meet)
+        throw InvalidInput("surface: self-intersection between triangles " + std::to_string(i) +
+                           " and " + std::to_string(j));
+      return true;
+    });
+  }
+}
+
+int SurfaceOracle::winding(const Point3& p) const {
+  // Outside the (exact) vertex box nothing encloses p; this also keeps the far point of the ray
+  // beyond the box for every p tested below (far_ > the box diagonal).
+  for (std::size_t i = 0; i < 3; ++i)
+    if (p[i] < box_.lo[i] || p[i] > box_.hi[i]) return 0;
+  const auto& V = surface_.vertices;
+  const auto& T = surface_.triangles;
+  for (std::uint64_t attempt = 0;; ++attempt) {
+    const Point3 q = p + far_ * ray_direction(attempt * 7919u + 17u);
+    int w = 0;
+    bool degenerate = false;
+    double tmax = 1.0;
+    tree_.query_segment(p, q, tmax, [&](Index t) {
+      const Point3 &a = V[T[t][0]], &b = V[T[t][1]], &c = V[T[t][2]];
+      const Sign s1 = orient3d(a, b, c, p), s2 = orient3d(a, b, c, q);
+      if (s2 == Sign::ZERO) {  // the far point on a triangle's plane: re-shoot
+        degenerate = true;
+        return false;
+      }
+      if (s1 == Sign::ZERO || s1 == s2) return true;  // p on the plane: leaves it, no crossing
+      const Sign o1 = orient3d(p, q, a, b), o2 = orient3d(p, q, b, c), o3 = orient3d(p, q, c, a);
+      const bool pos = o1 == Sign::POSITIVE || o2 == Sign::POSITIVE || o3 == Sign::POSITIVE;
+      const bool neg = o1 == Sign::NEGATIVE || o2 == Sign::NEGATIVE || o3 == Sign::NEGATIVE;
+      if (pos && neg) return true;  // misses
+      if (o1 == Sign::ZERO || o2 == Sign::ZERO || o3 == Sign::ZERO) {
+        degenerate = true;  // through an edge or a vertex
+        return false;
+      }
+      // Leaving through the back (p behind the outward normal) counts +1.
+      w += (s1 == Sign::NEGATIVE ? 1 : -1) * orientation_[std::size_t(component_[t])];
+      return true;
+    });
+    if (!degenerate) return w;
+  }
+}
+
+int SurfaceOracle::label(const Point3& p) const { return winding(p); }
+
+std::optional<Intersection> SurfaceOracle::intersect(const Point3& a, const Point3& b) const {
+  if (a == b) return std::nullopt;
+  const auto& V = surface_.vertices;
+  const auto& T = surface_.triangles;
+  const Point3 d = b - a;
+  double best = std::numeric_limits<double>::infinity(), second = best;
+  Index best_tri = NONE;
+  double tmax = 1.0;
+  tree_.query_segment(a, b, tmax, [&](Index tri) {
+    const Point3 &p = V[T[tri][0]], &q = V[T[tri][1]], &r = V[T[tri][2]];
+    const SegmentTriangle k = segment_triangle(a, b, p, q, r);
+    if (k == SegmentTriangle::Disjoint || k == SegmentTriangle::Coplanar) return true;
+    // The parameter in double from the plane equation; the ends are exact cases.
+    double t;
+    if (orient3d(p, q, r, a) == Sign::ZERO) {
+      t = 0.0;
+    } else if (orient3d(p, q, r, b) == Sign::ZERO) {
+      t = 1.0;
+    } else {
+      const Point3 n = cross(q - p, r - p);
+      const double den = dot(n, d);
+      t = den != 0.0 ? dot(n, p - a) / den : 0.0;
+      t = std::clamp(t, 0.0, 1.0);
+    }
+    if (t < best) {
+      second = best;
+      best = t;
+      best_tri = tri;
+    } else if (t > best && t < second) {
+      second = t;
+    }
+    return true;
+  });
+  if (best_tri == NONE) return std::nullopt;
+  Intersection r;
+  r.t = best;
+  r.point = best == 1.0 ? b : a + best * d;
+  r.primitive = best_tri;
+  r.patch = surface_.patches.empty() ? component_[best_tri] : surface_.patches[best_tri];
+  r.label_before = winding(a);
+  // The label just past the hit: at the middle of the hit and the next distinct hit (or b).
+  const double next = std::isfinite(second) && second > best ? second : 1.0;
+  r.label_after = next > best ? winding(a + (0.5 * (best + next)) * d) : r.label_before;
+  return r;
+}
+
+std::vector<InitialPoint> SurfaceOracle::initial_points(std::size_t n_hint) const {
+  const auto& V = surface_.vertices;
+  const auto& T = surface_.triangles;
+  std::vector<int> vcomp(V.size(), -1);
+  for (std::size_t t = 0; t < T.size(); ++t)
+    for (Index v : T[t]) vcomp[v] = component_[t];
+  std::vector<InitialPoint> out;
+  std::vector<Index> chosen;
+  std::vector<char> has(std::size_t(n_components_), 0);
+  for (std::size_t t = 0; t < T.size(); ++t) {
+    const int c = component_[t];
+    if (has[std::size_t(c)]) continue;
+    has[std::size_t(c)] = 1;
+    chosen.push_back(T[t][0]);
+  }
+  // Farthest-point sampling over the vertices used by triangles.
+  std::vector<double> dist(V.size(), -1.0);
+  for (std::size_t v = 0; v < V.size(); ++v)
+    if (vcomp[v] >= 0) dist[v] = std::numeric_limits<double>::infinity();
+  for (Index c : chosen)
+    for (std::size_t v = 0; v < V.size(); ++v)
+      if (dist[v] >= 0) dist[v] = std::min(dist[v], squared_distance(V[v], V[c]));
+  while (chosen.size() < n_hint) {
+    const std::size_t far = std::size_t(std::max_element(dist.begin(), dist.end()) - dist.begin());
+    if (!(dist[far] > 0)) break;
+    chosen.push_back(Index(far));
+    for (std::size_t v = 0; v < V.size(); ++v)
+      if (dist[v] >= 0) dist[v] = std::min(dist[v], squared_distance(V[v], V[far]));
+  }
+  for (Index v : chosen) out.push_back({V[v], vcomp[v]});
+  return out;
+}
+
+}  // namespace tessera::oracles

@@ -1,0 +1,66 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// \file
+/// Refinement criteria with CGAL Mesh_3's names and meanings (design guide, "Refinement
+/// engine": criteria are plain structs with documented defaults; sizing fields are callables).
+///
+/// Surface criteria follow Boissonnat & Oudot, "Provably good sampling and meshing of surfaces"
+/// (Graphical Models 2005) and Chew, "Guaranteed-quality mesh generation for curved surfaces"
+/// (SoCG 1993); cell criteria follow Oudot, Rineau & Yvinec, "Meshing volumes bounded by smooth
+/// surfaces" (IMR 2005).
+
+#include <functional>
+
+#include "tessera/kernel/point.h"
+
+namespace tessera::refine {
+
+/// A sizing field: the bound to use at a point (must be > 0 where it is evaluated).
+using SizingField = std::function<double(const Point3&)>;
+
+/// Criteria on restricted (surface) facets. A facet is bad when any bound is violated.
+struct FacetCriteria {
+  /// Lower bound on the facet's minimum angle, in degrees; 0 disables. Termination is
+  /// guaranteed for angles <= 30 degrees (Chew; Boissonnat-Oudot).
+  double angle_deg = 30.0;
+  /// Upper bound on the radius r_f of the surface Delaunay ball; 0 disables.
+  double size = 0.0;
+  /// Optional sizing field for the radius bound (overrides `size` where set).
+  SizingField size_field;
+  /// Upper bound on the distance between the facet's circumcenter and the center c_f of its
+  /// surface Delaunay ball; 0 disables.
+  double distance = 0.0;
+  /// Refine until the restricted Delaunay surface is a 2-manifold (every restricted edge has two
+  /// facets, every vertex's facets form a disk) and every facet has its vertices on the surface.
+  bool manifold = true;
+};
+
+/// Criteria on cells of the volume mesh.
+struct CellCriteria {
+  /// Upper bound on circumradius / shortest edge; 0 disables. Termination is guaranteed for
+  /// ratios >= 2 (Oudot-Rineau-Yvinec; Shewchuk).
+  double radius_edge_ratio = 2.0;
+  /// Upper bound on the circumradius; 0 disables.
+  double size = 0.0;
+  /// Optional sizing field for the circumradius bound (overrides `size` where set).
+  SizingField size_field;
+};
+
+/// Budgets that make every refiner stop even for inadmissible parameters (reported as status).
+struct Budget {
+  std::size_t max_vertices = 50'000'000;  ///< stop when the triangulation has this many vertices
+  double max_seconds = 0.0;               ///< stop after this wall time; 0 = no limit
+};
+
+/// Checks the values (finite, non-negative, angle < 60 degrees since no triangle has a larger
+/// minimum angle, ratio either 0 or > 0) and throws tessera::InvalidInput naming the criterion.
+void validate(const FacetCriteria& c);
+/// Checks the values of cell criteria; throws tessera::InvalidInput naming the criterion.
+void validate(const CellCriteria& c);
+
+/// The facet size bound at p: size_field(p) if set, else `size` (0 = unbounded).
+double facet_size_at(const FacetCriteria& c, const Point3& p);
+/// The cell size bound at p: size_field(p) if set, else `size` (0 = unbounded).
+double cell_size_at(const CellCriteria& c, const Point3& p);
+
+}  // namespace tessera::refine

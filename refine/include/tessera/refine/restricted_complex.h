@@ -1,0 +1,156 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// \file
+/// The restricted Delaunay complex of a domain, maintained incrementally (design guide,
+/// "Refinement engine"; Boissonnat & Oudot, "Provably good sampling and meshing of surfaces",
+/// Graphical Models 2005; Oudot, Rineau & Yvinec, "Meshing volumes bounded by smooth surfaces",
+/// IMR 2005; Pons, Ségonne, Boissonnat, Rineau, Yvinec, Keriven, "High-quality consistent
+/// meshing of multi-label datasets", IPMI 2007).
+///
+/// - Every live finite cell carries its circumcenter, squared circumradius and its label: the
+///   oracle's label at the circumcenter (cells with a far bounding vertex are label 0, see
+///   below).
+/// - A facet is *restricted* (a surface facet) when its dual Voronoi edge joins two circumcenters
+///   of different labels — the "bipolar" oracle of the seeds (Vor^{+-}_{|S}: Voronoi edges that
+///   meet the boundary an odd number of times; for several subdomains, "boundary facet: dual to a
+///   Voronoi edge whose endpoints have two different labels"). Its surface Delaunay ball is
+///   centred at c_f = the oracle's crossing on the dual edge, with radius r_f = |c_f - p| for a
+///   vertex p of the facet; the patch index comes with the crossing. With this definition the
+///   boundary of the labelled tet complex and the surface facets agree exactly.
+/// - Far vertices: the refiner first inserts a few bounding points far from the domain (at more
+///   than 3 bounding radii from its centre). No point of the domain can then lie in the Voronoi
+///   cell of a far vertex (a surface sample is always nearer), so facets and cells with a far
+///   vertex are never restricted and need no oracle call.
+///
+/// Update rule (never a global recomputation): after one insertion, the records of the destroyed
+/// cells are released first (their ids may already be recycled by the triangulation), then the
+/// created cells are evaluated, then every facet of a created cell.
+/// Lazy deletion: facet records carry a generation and cells a stamp, so queue entries that refer
+/// to a released record or a recycled cell id are recognised and dropped.
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "tessera/delaunay/triangulation3.h"
+#include "tessera/kernel/point.h"
+#include "tessera/oracles/oracle.h"
+
+namespace tessera::refine {
+
+/// What a vertex of the refinement triangulation is.
+enum class VertexKind : std::uint8_t {
+  Far = 0,      ///< bounding point, never part of the output
+  Surface = 1,  ///< on the boundary (initial point or center of a surface Delaunay ball)
+  Volume = 2,   ///< circumcenter of a cell inside the domain
+};
+
+/// One restricted (surface) facet and its surface Delaunay ball.
+struct SurfaceFacet {
+  std::array<Index, 3> v{NONE, NONE, NONE};  ///< vertex ids
+  std::array<Index, 2> cell{NONE, NONE};     ///< the two cells sharing the facet
+  std::array<std::uint8_t, 2> index{0, 0};   ///< facet index of the facet in cell[0], cell[1]
+  Point3 center;                             ///< c_f: on the boundary, on the dual Voronoi edge
+  double radius2 = 0;                        ///< r_f^2 = |c_f - v0|^2
+  int patch = 0;                             ///< surface-patch index of the crossing
+  std::uint32_t gen = 0;                     ///< bumped whenever the record is released
+  bool alive = false;                        ///< true while the facet is restricted
+};
+
+/// Outputs of one update: the elements whose status changed, for the refiner's queues.
+struct ComplexChanges {
+  std::vector<Index> new_facets;        ///< ids of facet records created by the update
+  std::vector<Index> new_cells;         ///< created cells with label != 0
+  std::vector<Index> touched_vertices;  ///< vertices of released or created facets (repeats)
+  void clear() {
+    new_facets.clear();
+    new_cells.clear();
+    touched_vertices.clear();
+  }
+};
+
+/// The restricted Delaunay complex over a triangulation and an oracle (see the file comment).
+class RestrictedComplex {
+ public:
+  /// Binds the complex to a triangulation and an oracle; both must outlive it. Feed it every
+  /// insertion's destroyed and created cells (a delaunay::Triangulation3Observer collects them),
+  /// starting with all the live cells as "created" once far points surround the domain.
+  RestrictedComplex(const delaunay::Triangulation3& dt, const oracles::Oracle& oracle);
+
+  /// Records the kind of a new vertex (call before update() for the insertion that made it).
+  void set_vertex_kind(Index v, VertexKind kind);
+  /// Kind of vertex v (Far for the infinite vertex).
+  VertexKind vertex_kind(Index v) const;
+
+  /// Applies one insertion: releases the records of `destroyed` cells, then evaluates the
+  /// `created` cells and their facets. Fills `changes` (cleared first).
+  void update(const std::vector<Index>& destroyed, const std::vector<Index>& created,
+              ComplexChanges& changes);
+
+  /// Label of live cell c (0 outside, for infinite cells and for cells with a far vertex).
+  int label(Index c) const { return label_[c]; }
+  /// Circumcenter of live finite cell c.
+  const Point3& circumcenter(Index c) const { return cc_[c]; }
+  /// Squared circumradius of live finite cell c.
+  double circumradius2(Index c) const { return r2_[c]; }
+  /// Creation stamp of cell slot c (changes whenever the id is reused).
+  std::uint32_t stamp(Index c) const { return stamp_[c]; }
+  /// True when finite cell c has a far or infinite vertex.
+  bool touches_far(Index c) const { return far_[c] != 0; }
+  /// Record id of the restricted facet k of cell c, or NONE.
+  Index facet_of(Index c, int k) const { return facet_of_[4 * std::size_t(c) + k]; }
+
+  /// Facet record `id` (check `alive` and `gen` before trusting a queued id).
+  const SurfaceFacet& facet(Index id) const { return facets_[id]; }
+  /// Number of facet record slots (live and released).
+  std::size_t facet_capacity() const { return facets_.size(); }
+  /// Number of live restricted facets.
+  std::size_t number_of_facets() const { return live_facets_; }
+  /// Restricted facets incident to vertex v (record ids).
+  const std::vector<Index>& vertex_facets(Index v) const;
+  /// True when the restricted facets around v form one topological disk (each link vertex has
+  /// degree two and the link is one cycle), or v has no restricted facet.
+  bool vertex_is_manifold(Index v) const;
+  /// Number of oracle intersect() calls that found no crossing on a bipolar edge (should be 0).
+  std::size_t missed_crossings() const { return missed_; }
+
+  /// Recomputes everything from scratch and compares with the incremental state: every live
+  /// cell's circumcenter and label, every facet's restricted status and record (cells, indices,
+  /// vertices), the facet lists of the vertices and the live count. O(cells) oracle calls.
+  /// Returns false with a one-line `message` on the first difference.
+  bool validate(std::string& message) const;
+
+ private:
+  void grow_cells(std::size_t n);
+  void evaluate_cell(Index c);
+  void evaluate_facet(Index c, int k, ComplexChanges& changes);
+  void release_facet(Index id, ComplexChanges& changes);
+
+  const delaunay::Triangulation3& dt_;
+  const oracles::Oracle& oracle_;
+  std::vector<Point3> cc_;
+  std::vector<double> r2_;
+  std::vector<int> label_;
+  std::vector<std::uint32_t> stamp_;
+  std::vector<std::uint32_t> round_;
+  std::vector<std::uint8_t> far_;
+  std::vector<Index> facet_of_;  // 4 per cell
+  std::vector<SurfaceFacet> facets_;
+  std::vector<Index> free_facets_;
+  std::vector<VertexKind> kind_;
+  std::vector<std::vector<Index>> vertex_facets_;
+  std::size_t live_facets_ = 0;
+  std::uint32_t round_counter_ = 0;
+  std::size_t missed_ = 0;
+};
+
+/// Circumcenter of the tetrahedron a, b, c, d in double precision (Cramer's rule on the
+/// translated 3x3 system); the result is not finite for a flat tetrahedron.
+Point3 tetrahedron_circumcenter(const Point3& a, const Point3& b, const Point3& c, const Point3& d);
+
+/// Circumcenter of the triangle a, b, c in double precision.
+Point3 triangle_circumcenter(const Point3& a, const Point3& b, const Point3& c);
+
+}  // namespace tessera::refine

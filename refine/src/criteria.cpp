@@ -1,0 +1,33 @@
+// SPDX-License-Identifier: MIT
+#include "tessera/refine/criteria.h"
+
+#include <cmath>
+#include <string>
+
+#include "tessera/common/error.h"
+
+namespace tessera::refine {
+namespace {
+void require(bool ok, const char* name, double v, const char* why) {
+  if (!ok) throw InvalidInput(std::string(name) + " = " + std::to_string(v) + ": " + why);
+}
+}  // namespace
+
+void validate(const FacetCriteria& c) {
+  require(std::isfinite(c.angle_deg) && c.angle_deg >= 0 && c.angle_deg < 60, "facet angle",
+          c.angle_deg, "must be in [0, 60) degrees (<= 30 guarantees termination)");
+  require(std::isfinite(c.size) && c.size >= 0, "facet size", c.size, "must be finite and >= 0");
+  require(std::isfinite(c.distance) && c.distance >= 0, "facet distance", c.distance,
+          "must be finite and >= 0");
+}
+
+void validate(const CellCriteria& c) {
+  require(std::isfinite(c.radius_edge_ratio) && c.radius_edge_ratio >= 0, "cell radius-edge ratio",
+          c.radius_edge_ratio, "must be finite and >= 0 (>= 2 guarantees termination)");
+  require(std::isfinite(c.size) && c.size >= 0, "cell size", c.size, "must be finite and >= 0");
+}
+
+double facet_size_at(const FacetCriteria& c, const Point3& p) { return c.size_field ? c.size_field(p) : c.size; }
+double cell_size_at(const CellCriteria& c, const Point3& p) { return c.size_field ? c.size_field(p) : c.size; }
+
+}  // namespace tessera::refine

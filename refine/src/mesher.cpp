@@ -1,0 +1,361 @@
+// SPDX-License-Identifier: MIT
+#include "tessera/refine/mesher.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <queue>
+
+#include "extract.h"
+#include "tessera/common/error.h"
+#include "tessera/common/log.h"
+#include "tessera/refine/restricted_complex.h"
+#include "tessera/delaunay/triangulation3.h"
+
+namespace tessera::refine {
+
+const char* to_string(MeshStatus status) {
+  switch (status) {
+    case MeshStatus::Done: return "done";
+    case MeshStatus::VertexBudget: return "vertex budget";
+    case MeshStatus::TimeBudget: return "time budget";
+  }
+  return "unknown";
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// Queue entries; larger `key` first. Lazy deletion: an entry is dropped when its facet record
+// generation or its cell stamp no longer matches.
+struct FacetItem {
+  int cls;       // 1: a vertex off the surface (refined first), 0: a criterion
+  double key;    // r_f^2
+  Index id;
+  std::uint32_t gen;
+  bool operator<(const FacetItem& o) const { return cls != o.cls ? cls < o.cls : key < o.key; }
+};
+struct CellItem {
+  double key;  // circumradius^2
+  Index cell;
+  std::uint32_t stamp;
+  bool operator<(const CellItem& o) const { return key < o.key; }
+};
+
+// Collects the cells one insertion destroys and creates.
+class Collector : public delaunay::Triangulation3Observer {
+ public:
+  std::vector<Index> destroyed, created;
+  void cells_destroyed(std::span<const Index> cells) override {
+    destroyed.insert(destroyed.end(), cells.begin(), cells.end());
+  }
+  void cells_created(std::span<const Index> cells) override {
+    created.insert(created.end(), cells.begin(), cells.end());
+  }
+};
+
+class Refiner {
+ public:
+  Refiner(const oracles::Oracle& oracle, const MeshOptions& opt)
+      : oracle_(oracle), opt_(opt), rc_(dt_, oracle) {}
+
+  MeshResult run();
+
+ private:
+  void bootstrap();
+  Index insert(const Point3& p, Index hint, VertexKind kind);
+  void absorb();
+  // 0 = good, 1 = bad by a size/shape/distance criterion, 2 = bad: a vertex off the surface.
+  int facet_badness(const SurfaceFacet& f) const;
+  bool cell_is_bad(Index c) const;
+  bool refine_facet(Index id);
+  void refine_cell(Index c);
+  bool out_of_budget();
+  void report(const char* phase);
+
+  const oracles::Oracle& oracle_;
+  const MeshOptions& opt_;
+  delaunay::Triangulation3 dt_{delaunay::Triangulation3::Kind::delaunay};
+  RestrictedComplex rc_;
+  ComplexChanges changes_;
+  Collector collector_;
+  std::vector<Index>& destroyed_ = collector_.destroyed;
+  std::vector<Index>& created_ = collector_.created;
+  std::priority_queue<FacetItem> facet_queue_;
+  std::priority_queue<CellItem> cell_queue_;
+  std::vector<Index> dirty_vertices_;
+  std::vector<char> dirty_flag_;
+  std::vector<Index> bfs_, visited_;
+  std::vector<std::uint32_t> visit_mark_;
+  std::uint32_t visit_round_ = 0;
+  Clock::time_point t0_;
+  double last_report_ = 0;
+  MeshStatus status_ = MeshStatus::Done;
+  std::size_t far_count_ = 0, surface_inserted_ = 0, volume_inserted_ = 0, encroachments_ = 0,
+              manifold_steps_ = 0, duplicates_ = 0;
+  std::size_t iterations_ = 0;
+};
+
+Index Refiner::insert(const Point3& p, Index hint, VertexKind kind) {
+  destroyed_.clear();
+  created_.clear();
+  delaunay::InsertOutcome outcome = delaunay::InsertOutcome::inserted;
+  const Index v = dt_.insert(p, hint, &outcome);
+  if (outcome != delaunay::InsertOutcome::inserted) {
+    ++duplicates_;
+    return NONE;
+  }
+  rc_.set_vertex_kind(v, kind);
+  rc_.update(destroyed_, created_, changes_);
+  absorb();
+  if (kind == VertexKind::Surface) ++surface_inserted_;
+  if (kind == VertexKind::Volume) ++volume_inserted_;
+  return v;
+}
+
+void Refiner::absorb() {
+  for (Index id : changes_.new_facets) {
+    const SurfaceFacet& f = rc_.facet(id);
+    const int bad = facet_badness(f);
+    if (bad) facet_queue_.push({bad == 2 ? 1 : 0, f.radius2, id, f.gen});
+  }
+  if (opt_.facet.manifold)
+    for (Index v : changes_.touched_vertices) {
+      if (v >= dirty_flag_.size()) dirty_flag_.resize(std::max<std::size_t>(v + 1, 2 * dirty_flag_.size()), 0);
+      if (!dirty_flag_[v]) {
+        dirty_flag_[v] = 1;
+        dirty_vertices_.push_back(v);
+      }
+    }
+  if (!opt_.surface_only)
+    for (Index c : changes_.new_cells)
+      if (cell_is_bad(c)) cell_queue_.push({rc_.circumradius2(c), c, rc_.stamp(c)});
+}
+
+int Refiner::facet_badness(const SurfaceFacet& f) const {
+  for (Index v : f.v)
+    if (rc_.vertex_kind(v) != VertexKind::Surface) return 2;
+  const FacetCriteria& fc = opt_.facet;
+  const double size = facet_size_at(fc, f.center);
+  if (size > 0 && f.radius2 > size * size) return 1;
+  const Point3 &a = dt_.point(f.v[0]), &b = dt_.point(f.v[1]), &c = dt_.point(f.v[2]);
+  if (fc.angle_deg > 0) {
+    // min angle < bound  <=>  shortest edge < 2 R sin(bound), R the circumradius:
+    // R^2 = |ab|^2 |bc|^2 |ca|^2 / (4 |ab x ac|^2).
+    const double l0 = squared_distance(a, b), l1 = squared_distance(b, c), l2 = squared_distance(c, a);
+    const double n2 = squared_norm(cross(b - a, c - a));
+    const double s = std::sin(fc.angle_deg * M_PI / 180.0);
+    const double lmin = std::min({l0, l1, l2});
+    // lmin < 4 R^2 s^2  <=>  lmin * n2 < l0 l1 l2 s^2
+    if (lmin * n2 < l0 * l1 * l2 * s * s) return 1;
+  }
+  if (fc.distance > 0) {
+    const Point3 cc = triangle_circumcenter(a, b, c);
+    if (!(squared_distance(cc, f.center) <= fc.distance * fc.distance)) return 1;
+  }
+  return 0;
+}
+
+bool Refiner::cell_is_bad(Index c) const {
+  const CellCriteria& cc = opt_.cell;
+  const double r2 = rc_.circumradius2(c);
+  const double size = cell_size_at(cc, rc_.circumcenter(c));
+  if (size > 0 && r2 > size * size) return true;
+  if (cc.radius_edge_ratio > 0) {
+    double lmin = INFINITY;
+    Index v[4];
+    for (int k = 0; k < 4; ++k) v[k] = dt_.vertex(c, k);
+    for (int i = 0; i < 4; ++i)
+      for (int j = i + 1; j < 4; ++j) lmin = std::min(lmin, squared_distance(dt_.point(v[i]), dt_.point(v[j])));
+    if (r2 > cc.radius_edge_ratio * cc.radius_edge_ratio * lmin) return true;
+  }
+  return false;
+}
+
+bool Refiner::refine_facet(Index id) {
+  const SurfaceFacet& f = rc_.facet(id);
+  const Point3 p = f.center;
+  const Index hint = f.cell[0];
+  return insert(p, hint, VertexKind::Surface) != NONE;
+}
+
+void Refiner::refine_cell(Index c) {
+  const Point3 p = rc_.circumcenter(c);
+  // Encroachment (Oudot-Rineau-Yvinec): the restricted facets whose surface Delaunay ball holds
+  // p are facets of cells whose circumball holds p (a surface ball is in the union of the
+  // circumballs of the facet's two cells). Those cells are connected and contain c: visit them.
+  if (visit_mark_.size() < dt_.cell_capacity()) visit_mark_.resize(dt_.cell_capacity(), 0);
+  ++visit_round_;
+  bfs_.assign(1, c);
+  visit_mark_[c] = visit_round_;
+  Index worst = NONE;
+  double worst_r2 = -1;
+  while (!bfs_.empty()) {
+    const Index x = bfs_.back();
+    bfs_.pop_back();
+    for (int k = 0; k < 4; ++k) {
+      const Index id = rc_.facet_of(x, k);
+      if (id != NONE) {
+        const SurfaceFacet& f = rc_.facet(id);
+        if (squared_distance(p, f.center) < f.radius2 && f.radius2 > worst_r2) {
+          worst = id;
+          worst_r2 = f.radius2;
+        }
+      }
+      const Index n = dt_.neighbor(x, k);
+      if (visit_mark_[n] == visit_round_ || dt_.is_infinite_cell(n)) continue;
+      visit_mark_[n] = visit_round_;
+      if (squared_distance(p, rc_.circumcenter(n)) < rc_.circumradius2(n)) bfs_.push_back(n);
+    }
+  }
+  const std::uint32_t stamp = rc_.stamp(c);
+  if (worst != NONE) {
+    ++encroachments_;
+    if (refine_facet(worst) && dt_.is_cell_alive(c) && rc_.stamp(c) == stamp)
+      cell_queue_.push({rc_.circumradius2(c), c, stamp});  // still bad: try again later
+    return;
+  }
+  insert(p, c, VertexKind::Volume);
+}
+
+bool Refiner::out_of_budget() {
+  if (dt_.number_of_vertices() >= opt_.budget.max_vertices + far_count_) {
+    status_ = MeshStatus::VertexBudget;
+    return true;
+  }
+  if ((++iterations_ & 63) == 0) {
+    const double t = seconds_since(t0_);
+    if (opt_.budget.max_seconds > 0 && t > opt_.budget.max_seconds) {
+      status_ = MeshStatus::TimeBudget;
+      return true;
+    }
+  }
+  return false;
+}
+
+void Refiner::report(const char* phase) {
+  if (!opt_.progress) return;
+  const double t = seconds_since(t0_);
+  if (t - last_report_ < opt_.progress_seconds) return;
+  last_report_ = t;
+  MeshProgress p;
+  p.phase = phase;
+  p.vertices = dt_.number_of_vertices() - far_count_;
+  p.surface_facets = rc_.number_of_facets();
+  p.bad_facets = facet_queue_.size();
+  p.bad_cells = cell_queue_.size();
+  p.seconds = t;
+  opt_.progress(p);
+}
+
+void Refiner::bootstrap() {
+  const oracles::Sphere3 bs = oracle_.bounding_sphere();
+  const double R = std::max(bs.radius, 1e-300);
+  // Far points: the corners of a cube of half-side 4R around the centre (> 3R away, see
+  // restricted_complex.h).
+  std::vector<Point3> far;
+  for (int i = 0; i < 8; ++i)
+    far.push_back(bs.center + Point3{(i & 1) ? 4 * R : -4 * R, (i & 2) ? 4 * R : -4 * R,
+                                     (i & 4) ? 4 * R : -4 * R});
+  const std::vector<Index> ids = dt_.insert(std::span<const Point3>(far));
+  for (Index v : ids) rc_.set_vertex_kind(v, VertexKind::Far);
+  far_count_ = dt_.number_of_vertices();
+  dt_.set_observer(&collector_);
+  created_.clear();
+  for (std::size_t c = 0; c < dt_.cell_capacity(); ++c)
+    if (dt_.is_cell_alive(Index(c))) created_.push_back(Index(c));
+  destroyed_.clear();
+  rc_.update(destroyed_, created_, changes_);
+  absorb();
+  const auto init = oracle_.initial_points(std::max<std::size_t>(opt_.initial_points, 1));
+  if (init.empty()) throw InvalidInput("mesh_domain: the oracle returned no initial point");
+  for (const auto& ip : init) insert(ip.point, NONE, VertexKind::Surface);
+}
+
+MeshResult Refiner::run() {
+  t0_ = Clock::now();
+  MeshResult res;
+  bootstrap();
+  const char* phase = "surface";
+  while (true) {
+    if (out_of_budget()) break;
+    report(phase);
+    if (!facet_queue_.empty()) {
+      const FacetItem it = facet_queue_.top();
+      facet_queue_.pop();
+      const SurfaceFacet& f = rc_.facet(it.id);
+      if (!f.alive || f.gen != it.gen) continue;
+      refine_facet(it.id);
+      continue;
+    }
+    if (!dirty_vertices_.empty()) {
+      const Index v = dirty_vertices_.back();
+      dirty_vertices_.pop_back();
+      dirty_flag_[v] = 0;
+      if (rc_.vertex_is_manifold(v)) continue;
+      // Refine the largest surface ball around the singular vertex.
+      Index best = NONE;
+      double best_r2 = -1;
+      for (Index id : rc_.vertex_facets(v))
+        if (rc_.facet(id).radius2 > best_r2) {
+          best = id;
+          best_r2 = rc_.facet(id).radius2;
+        }
+      ++manifold_steps_;
+      if (!refine_facet(best)) {
+        // Could not refine (the centre is already a vertex): give up on this vertex.
+        log::warning("mesh_domain: a non-manifold vertex could not be refined");
+      }
+      continue;
+    }
+    if (!cell_queue_.empty()) {
+      phase = "volume";
+      const CellItem it = cell_queue_.top();
+      cell_queue_.pop();
+      if (!dt_.is_cell_alive(it.cell) || rc_.stamp(it.cell) != it.stamp) continue;
+      refine_cell(it.cell);
+      continue;
+    }
+    break;
+  }
+  res.status = status_;
+  res.seconds_refine = seconds_since(t0_);
+
+  const auto t1 = Clock::now();
+  res.surface = detail::extract_surface(dt_, rc_, &res.surface_balls);
+  res.surface_stats = surface_topology(res.surface);
+  res.surface_stats.max_center_distance = detail::max_center_distance(dt_, rc_);
+  res.surface_stats.max_surface_distance = detail::max_surface_distance(res.surface, oracle_);
+  if (!opt_.surface_only) res.volume = detail::extract_volume(dt_, rc_, res.volume_measure);
+  if (opt_.validate) {
+    delaunay::Triangulation3Report report;
+    res.triangulation_valid = dt_.validate(&report);
+    res.validation_message = report.message;
+    if (res.triangulation_valid) res.complex_valid = rc_.validate(res.validation_message);
+  }
+  res.seconds_extract = seconds_since(t1);
+  res.surface_vertices_inserted = surface_inserted_;
+  res.volume_vertices_inserted = volume_inserted_;
+  res.far_vertices = far_count_;
+  res.encroachments = encroachments_;
+  res.manifold_steps = manifold_steps_;
+  res.missed_crossings = rc_.missed_crossings();
+  res.duplicate_points = duplicates_;
+  res.seconds_total = seconds_since(t0_);
+  return res;
+}
+
+}  // namespace
+
+MeshResult mesh_domain(const oracles::Oracle& oracle, const MeshOptions& options) {
+  validate(options.facet);
+  if (!options.surface_only) validate(options.cell);
+  Refiner r(oracle, options);
+  return r.run();
+}
+
+}  // namespace tessera::refine

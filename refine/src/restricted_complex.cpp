@@ -1,0 +1,286 @@
+// SPDX-License-Identifier: MIT
+#include "tessera/refine/restricted_complex.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "tessera/common/error.h"
+#include "tessera/kernel/constructions.h"
+#include "tessera/delaunay/triangulation3.h"
+
+namespace tessera::refine {
+
+// ---- constructions ------------------------------------------------------------------------------
+
+Point3 tetrahedron_circumcenter(const Point3& a, const Point3& b, const Point3& c, const Point3& d) {
+  // Solve 2 (x - a) . (q - a) = |q - a|^2 for q in {b, c, d}, translated to a (Shewchuk's form).
+  const Point3 ba = b - a, ca = c - a, da = d - a;
+  const double lb = squared_norm(ba), lc = squared_norm(ca), ld = squared_norm(da);
+  const Point3 cxd = cross(ca, da), dxb = cross(da, ba), bxc = cross(ba, ca);
+  const double det = dot(ba, cxd);
+  const double s = 0.5 / det;
+  return a + s * (lb * cxd + lc * dxb + ld * bxc);
+}
+
+Point3 triangle_circumcenter(const Point3& a, const Point3& b, const Point3& c) {
+  const Point3 ba = b - a, ca = c - a;
+  const Point3 n = cross(ba, ca);
+  const double s = 0.5 / squared_norm(n);
+  return a + s * (squared_norm(ba) * cross(ca, n) + squared_norm(ca) * cross(n, ba));
+}
+
+// ---- the complex ----------------------------------------------------------------------------------
+
+namespace {
+// Local vertices of facet k of a cell (any order; orientation is handled at extraction).
+constexpr int kFacetVertex[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};
+}  // namespace
+
+RestrictedComplex::RestrictedComplex(const delaunay::Triangulation3& dt,
+                                     const oracles::Oracle& oracle)
+    : dt_(dt), oracle_(oracle) {}
+
+void RestrictedComplex::set_vertex_kind(Index v, VertexKind kind) {
+  if (v >= kind_.size()) {
+    kind_.resize(std::max<std::size_t>(v + 1, 2 * kind_.size()), VertexKind::Far);
+    vertex_facets_.resize(kind_.size());
+  }
+  kind_[v] = kind;
+}
+
+VertexKind RestrictedComplex::vertex_kind(Index v) const {
+  return v < kind_.size() ? kind_[v] : VertexKind::Far;
+}
+
+const std::vector<Index>& RestrictedComplex::vertex_facets(Index v) const {
+  static const std::vector<Index> empty;
+  return v < vertex_facets_.size() ? vertex_facets_[v] : empty;
+}
+
+void RestrictedComplex::grow_cells(std::size_t n) {
+  if (n <= label_.size()) return;
+  const std::size_t m = std::max(n, 2 * label_.size());
+  cc_.resize(m);
+  r2_.resize(m, 0.0);
+  label_.resize(m, 0);
+  stamp_.resize(m, 0);
+  round_.resize(m, 0);
+  far_.resize(m, 1);
+  facet_of_.resize(4 * m, NONE);
+}
+
+void RestrictedComplex::evaluate_cell(Index c) {
+  ++stamp_[c];
+  round_[c] = round_counter_;
+  for (int k = 0; k < 4; ++k) facet_of_[4 * std::size_t(c) + k] = NONE;
+  if (dt_.is_infinite_cell(c)) {
+    far_[c] = 1;
+    label_[c] = 0;
+    r2_[c] = std::numeric_limits<double>::infinity();
+    return;
+  }
+  const Index v0 = dt_.vertex(c, 0), v1 = dt_.vertex(c, 1), v2 = dt_.vertex(c, 2), v3 = dt_.vertex(c, 3);
+  const Point3& p0 = dt_.point(v0);
+  const kernel::Sphere3 s = kernel::circumsphere(p0, dt_.point(v1), dt_.point(v2), dt_.point(v3));
+  cc_[c] = s.center;
+  r2_[c] = s.squared_radius;
+  const bool far = vertex_kind(v0) == VertexKind::Far || vertex_kind(v1) == VertexKind::Far ||
+                   vertex_kind(v2) == VertexKind::Far || vertex_kind(v3) == VertexKind::Far;
+  far_[c] = far ? 1 : 0;
+  // A circumcenter that is not finite (a numerically flat cell) is treated as outside.
+  label_[c] = (far || !is_finite(cc_[c])) ? 0 : oracle_.label(cc_[c]);
+}
+
+void RestrictedComplex::evaluate_facet(Index c, int k, ComplexChanges& changes) {
+  const Index n = dt_.neighbor(c, k);
+  if (label_[c] == label_[n]) return;
+  // Start the dual segment in the cell of larger label so that the crossing does not depend on
+  // which side the facet is evaluated from.
+  const bool from_c = label_[c] > label_[n];
+  const Point3& a = from_c ? cc_[c] : cc_[n];
+  const Point3& b = from_c ? cc_[n] : cc_[c];
+  const auto hit = oracle_.intersect(a, b);
+  if (!hit) {
+    ++missed_;
+    return;
+  }
+  Index id;
+  if (!free_facets_.empty()) {
+    id = free_facets_.back();
+    free_facets_.pop_back();
+  } else {
+    id = Index(facets_.size());
+    facets_.emplace_back();
+  }
+  SurfaceFacet& f = facets_[id];
+  for (int i = 0; i < 3; ++i) f.v[i] = dt_.vertex(c, kFacetVertex[k][i]);
+  f.cell = {c, n};
+  const int m = delaunay::facet_index(dt_.mirror_facet(delaunay::facet_name(c, k)));
+  f.index = {std::uint8_t(k), std::uint8_t(m)};
+  f.center = hit->point;
+  f.radius2 = squared_distance(f.center, dt_.point(f.v[0]));
+  f.patch = hit->patch;
+  f.alive = true;
+  facet_of_[4 * std::size_t(c) + k] = id;
+  facet_of_[4 * std::size_t(n) + m] = id;
+  for (Index v : f.v) {
+    vertex_facets_[v].push_back(id);
+    changes.touched_vertices.push_back(v);
+  }
+  ++live_facets_;
+  changes.new_facets.push_back(id);
+}
+
+void RestrictedComplex::release_facet(Index id, ComplexChanges& changes) {
+  SurfaceFacet& f = facets_[id];
+  for (int s = 0; s < 2; ++s) facet_of_[4 * std::size_t(f.cell[s]) + f.index[s]] = NONE;
+  for (Index v : f.v) {
+    auto& list = vertex_facets_[v];
+    auto it = std::find(list.begin(), list.end(), id);
+    TESSERA_ASSERT(it != list.end());
+    *it = list.back();
+    list.pop_back();
+    changes.touched_vertices.push_back(v);
+  }
+  f.alive = false;
+  ++f.gen;
+  --live_facets_;
+  free_facets_.push_back(id);
+}
+
+void RestrictedComplex::update(const std::vector<Index>& destroyed,
+                               const std::vector<Index>& created, ComplexChanges& changes) {
+  changes.clear();
+  grow_cells(dt_.cell_capacity());
+  if (kind_.size() < dt_.vertex_capacity()) {
+    kind_.resize(dt_.vertex_capacity(), VertexKind::Far);
+    vertex_facets_.resize(kind_.size());
+  }
+  // 1. Release the facets of destroyed cells (their slots are still ours, even if recycled).
+  for (Index c : destroyed)
+    for (int k = 0; k < 4; ++k) {
+      const Index id = facet_of_[4 * std::size_t(c) + k];
+      if (id != NONE) release_facet(id, changes);
+    }
+  // 2. Evaluate the created cells.
+  ++round_counter_;
+  for (Index c : created) evaluate_cell(c);
+  // 3. Evaluate every facet of a created cell once (a facet between two created cells is
+  //    evaluated from the one with the smaller id).
+  for (Index c : created) {
+    if (label_[c] != 0) changes.new_cells.push_back(c);
+    for (int k = 0; k < 4; ++k) {
+      const Index n = dt_.neighbor(c, k);
+      if (round_[n] == round_counter_ && n < c) continue;
+      evaluate_facet(c, k, changes);
+    }
+  }
+}
+
+bool RestrictedComplex::vertex_is_manifold(Index v) const {
+  const std::vector<Index>& list = vertex_facets(v);
+  if (list.empty()) return true;
+  // The link of v: one edge (a, b) per incident facet.
+  thread_local std::vector<std::array<Index, 2>> link;
+  link.clear();
+  for (Index id : list) {
+    const SurfaceFacet& f = facets_[id];
+    std::array<Index, 2> e{NONE, NONE};
+    int j = 0;
+    for (Index w : f.v)
+      if (w != v) e[j++] = w;
+    link.push_back(e);
+  }
+  // Every link vertex must have degree two.
+  for (const auto& e : link)
+    for (Index w : e) {
+      int deg = 0;
+      for (const auto& g : link) deg += (g[0] == w) + (g[1] == w);
+      if (deg != 2) return false;
+    }
+  // And the link must be one cycle: walk it from the first edge.
+  std::size_t steps = 1;
+  Index prev = link[0][0], cur = link[0][1];
+  std::size_t cur_edge = 0;
+  while (cur != link[0][0]) {
+    std::size_t next = NONE;
+    for (std::size_t i = 0; i < link.size(); ++i)
+      if (i != cur_edge && (link[i][0] == cur || link[i][1] == cur)) {
+        next = i;
+        break;
+      }
+    if (next == NONE) return false;
+    const Index other = link[next][0] == cur ? link[next][1] : link[next][0];
+    prev = cur;
+    cur = other;
+    cur_edge = next;
+    if (++steps > link.size()) return false;
+  }
+  (void)prev;
+  return steps == link.size();
+}
+
+}  // namespace tessera::refine
+
+namespace tessera::refine {
+
+bool RestrictedComplex::validate(std::string& message) const {
+  auto fail = [&](const std::string& m) {
+    message = "restricted complex: " + m;
+    return false;
+  };
+  std::size_t live = 0;
+  const std::size_t n = dt_.cell_capacity();
+  for (std::size_t ci = 0; ci < n; ++ci) {
+    const Index c = Index(ci);
+    if (!dt_.is_cell_alive(c)) continue;
+    if (!dt_.is_infinite_cell(c)) {
+      Index v[4];
+      bool far = false;
+      for (int k = 0; k < 4; ++k) {
+        v[k] = dt_.vertex(c, k);
+        far = far || vertex_kind(v[k]) == VertexKind::Far;
+      }
+      const Point3 cc =
+          kernel::circumcenter(dt_.point(v[0]), dt_.point(v[1]), dt_.point(v[2]), dt_.point(v[3]));
+      if (!(cc == cc_[c]) && is_finite(cc)) return fail("stale circumcenter of cell " + std::to_string(c));
+      const int lab = (far || !is_finite(cc)) ? 0 : oracle_.label(cc);
+      if (lab != label_[c]) return fail("stale label of cell " + std::to_string(c));
+    } else if (label_[c] != 0) {
+      return fail("infinite cell " + std::to_string(c) + " has a label");
+    }
+    for (int k = 0; k < 4; ++k) {
+      const Index nb = dt_.neighbor(c, k);
+      const Index id = facet_of(c, k);
+      const bool restricted = label_[c] != label_[nb];
+      if (!restricted) {
+        if (id != NONE) return fail("facet record on an unrestricted facet of cell " + std::to_string(c));
+        continue;
+      }
+      if (id == NONE) {
+        // Allowed only when the oracle found no crossing (counted in missed_crossings()).
+        if (missed_ == 0) return fail("restricted facet without record, cell " + std::to_string(c));
+        continue;
+      }
+      const SurfaceFacet& f = facets_[id];
+      if (!f.alive) return fail("dead record on a live facet");
+      const int side = f.cell[0] == c && f.index[0] == k ? 0 : (f.cell[1] == c && f.index[1] == k ? 1 : -1);
+      if (side < 0) return fail("record does not name its facet, cell " + std::to_string(c));
+      if (side == 0) ++live;
+      for (Index w : f.v) {
+        bool in_cell = false;
+        for (int j = 0; j < 4; ++j) in_cell = in_cell || (j != k && dt_.vertex(c, j) == w);
+        if (!in_cell) return fail("record vertices differ from the facet's");
+        const auto& list = vertex_facets(w);
+        if (std::find(list.begin(), list.end(), id) == list.end())
+          return fail("vertex facet list misses a facet");
+      }
+    }
+  }
+  if (live != live_facets_) return fail("live facet count " + std::to_string(live_facets_) +
+                                        " but " + std::to_string(live) + " found");
+  return true;
+}
+
+}  // namespace tessera::refine

@@ -1,0 +1,94 @@
+// SPDX-License-Identifier: MIT
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <random>
+#include <set>
+
+#include "tessera/delaunay/spatial_sort.h"
+
+using namespace tessera;
+using namespace tessera::delaunay;
+
+TEST_CASE("spatial_sort: hilbert_key visits every cell of a 3D grid once, by unit steps") {
+  // Order 3 curve on an 8^3 grid: the keys are a bijection onto 0..511 and consecutive keys are
+  // face-adjacent cells (the defining property of a Hilbert curve).
+  const int bits = 3, side = 1 << bits;
+  std::vector<std::array<int, 3>> by_key(side * side * side, {-1, -1, -1});
+  for (int i = 0; i < side; ++i)
+    for (int j = 0; j < side; ++j)
+      for (int k = 0; k < side; ++k) {
+        const std::uint32_t q[3] = {std::uint32_t(i), std::uint32_t(j), std::uint32_t(k)};
+        const auto key = hilbert_key<3>(q, bits);
+        REQUIRE(key < by_key.size());
+        CHECK(by_key[key][0] == -1);
+        by_key[key] = {i, j, k};
+      }
+  for (std::size_t t = 1; t < by_key.size(); ++t) {
+    int d = 0;
+    for (int c = 0; c < 3; ++c) d += std::abs(by_key[t][c] - by_key[t - 1][c]);
+    CHECK(d == 1);
+  }
+}
+
+TEST_CASE("spatial_sort: hilbert_key is a unit-step bijection in 2D and 4D") {
+  for (int dim : {2, 4}) {
+    const int bits = 3, side = 1 << bits;
+    const int cells = dim == 2 ? side * side : side * side * side * side;
+    std::vector<std::array<int, 4>> by_key(cells, {-1, -1, -1, -1});
+    for (int c = 0; c < cells; ++c) {
+      int v[4] = {c % side, (c / side) % side, (c / side / side) % side, c / side / side / side};
+      std::uint64_t key;
+      if (dim == 2) {
+        const std::uint32_t q[2] = {std::uint32_t(v[0]), std::uint32_t(v[1])};
+        key = hilbert_key<2>(q, bits);
+      } else {
+        const std::uint32_t q[4] = {std::uint32_t(v[0]), std::uint32_t(v[1]), std::uint32_t(v[2]),
+                                    std::uint32_t(v[3])};
+        key = hilbert_key<4>(q, bits);
+      }
+      REQUIRE(key < std::uint64_t(cells));
+      CHECK(by_key[key][0] == -1);
+      by_key[key] = {v[0], v[1], v[2], v[3]};
+    }
+    for (int t = 1; t < cells; ++t) {
+      int d = 0;
+      for (int c = 0; c < 4; ++c) d += std::abs(by_key[t][c] - by_key[t - 1][c]);
+      CHECK(d == 1);
+    }
+  }
+}
+
+TEST_CASE("spatial_sort: returns a permutation and keeps consecutive points close") {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(0, 1);
+  const std::size_t n = 20000;
+  std::vector<Point3> pts(n);
+  for (auto& p : pts) p = {u(rng), u(rng), u(rng)};
+  for (bool brio : {false, true}) {
+    SpatialSortOptions o;
+    o.brio = brio;
+    const auto order = spatial_sort(std::span<const Point3>(pts), o);
+    REQUIRE(order.size() == n);
+    std::vector<Index> sorted = order;
+    std::sort(sorted.begin(), sorted.end());
+    for (std::size_t i = 0; i < n; ++i) REQUIRE(sorted[i] == i);
+    // Mean step between consecutive points: random order gives ~0.66; a Hilbert order of 20000
+    // points gives ~ n^(-1/3) ~ 0.04. BRIO adds one long jump per round.
+    double total = 0;
+    for (std::size_t i = 1; i < n; ++i) total += distance(pts[order[i]], pts[order[i - 1]]);
+    CHECK(total / double(n - 1) < 0.1);
+  }
+}
+
+TEST_CASE("spatial_sort: BRIO is deterministic for a seed and handles degenerate input") {
+  std::vector<Point3> pts(1000, Point3{1, 2, 3});  // all equal: zero extent on every axis
+  pts.push_back({NAN, 0, 0});                      // must not crash
+  pts.push_back({1e308, -1e308, 0});
+  const auto a = spatial_sort(std::span<const Point3>(pts));
+  const auto b = spatial_sort(std::span<const Point3>(pts));
+  CHECK(a == b);
+  CHECK(a.size() == pts.size());
+  CHECK(spatial_sort(std::span<const Point3>()).empty());
+}

@@ -1,0 +1,192 @@
+// SPDX-License-Identifier: MIT
+// Triangulation3 (regular): random weights, hidden points, weights that hide existing vertices,
+// equal points with different weights; validate() after each; and the in-line filters agree
+// with the kernel's exact predicates.
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <random>
+#include <set>
+
+#include "../delaunay/src/triangulation3_filters.h"
+#include "tessera/common/error.h"
+#include "tessera/delaunay/point_sets.h"
+#include "tessera/delaunay/triangulation3.h"
+#include "tessera/kernel/predicates.h"
+
+using namespace tessera;
+using namespace tessera::delaunay;
+
+namespace {
+double scale() {
+  const char* s = std::getenv("TESSERA_TEST_SCALE");
+  return s ? std::max(0.01, std::atof(s)) : 1.0;
+}
+std::size_t scaled(std::size_t n) { return std::max<std::size_t>(8, std::size_t(double(n) * scale())); }
+
+void check_valid(const Triangulation3& t) {
+  Triangulation3Report r;
+  const bool ok = t.validate(&r);
+  INFO(r.message);
+  CHECK(ok);
+}
+
+std::vector<WeightedPoint3> weighted(const std::vector<Point3>& p, double max_w, std::uint64_t seed) {
+  const auto w = random_weights(p.size(), max_w, seed);
+  std::vector<WeightedPoint3> out(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) out[i] = {p[i], w[i]};
+  return out;
+}
+}  // namespace
+
+TEST_CASE("triangulation3 regular: random weights with hidden points") {
+  const std::size_t n = scaled(10000);
+  const auto pts = weighted(random_points3(n, Distribution::uniform, 1), 2e-3, 2);
+  Triangulation3 t(Triangulation3::Kind::regular);
+  const auto ids = t.insert(pts);
+  CHECK(ids.size() == n);
+  CHECK(t.number_of_hidden_points() > 0);
+  CHECK(t.number_of_vertices() + t.number_of_hidden_points() == n);
+  Triangulation3Report r;
+  CHECK(t.validate(&r));
+  INFO(r.message);
+  CHECK(r.hidden_checked == t.number_of_hidden_points());
+  MESSAGE("hidden " << t.number_of_hidden_points() << " of " << n);
+}
+
+TEST_CASE("triangulation3 regular: zero weights give the Delaunay triangulation") {
+  const auto p = random_points3(scaled(3000), Distribution::uniform, 3);
+  Triangulation3 d;
+  d.insert(p);
+  Triangulation3 r(Triangulation3::Kind::regular);
+  r.insert(weighted(p, 0.0, 1));
+  auto cells = [](const Triangulation3& t) {
+    std::set<std::array<Index, 4>> s;
+    t.for_each_finite_cell([&](Index c) {
+      std::array<Index, 4> q = {t.vertex(c, 0), t.vertex(c, 1), t.vertex(c, 2), t.vertex(c, 3)};
+      std::sort(q.begin(), q.end());
+      s.insert(q);
+    });
+    return s;
+  };
+  CHECK(cells(d) == cells(r));
+  check_valid(r);
+}
+
+TEST_CASE("triangulation3 regular: a heavy point hides existing vertices") {
+  const auto grid = random_points3(scaled(1000) >= 1000 ? 1000 : 216, Distribution::grid, 0);
+  Triangulation3 t(Triangulation3::Kind::regular);
+  t.insert(weighted(grid, 0.0, 1));
+  const std::size_t before = t.number_of_vertices();
+  struct Rec : Triangulation3Observer {
+    std::vector<Index> hidden;
+    void vertex_hidden(Index v) override { hidden.push_back(v); }
+  } rec;
+  t.set_observer(&rec);
+  InsertOutcome o;
+  // Centre of the grid with weight 2.5: points within distance sqrt(2.5) lose their cells.
+  const Point3 c{2.5, 2.5, 2.5};
+  t.insert(WeightedPoint3{c, 2.5}, NONE, &o);
+  CHECK(o == InsertOutcome::inserted);
+  CHECK(t.number_of_hidden_points() > 0);
+  CHECK(t.number_of_vertices() == before + 1 - t.number_of_hidden_points());
+  CHECK(rec.hidden.size() == t.number_of_hidden_points());
+  for (const Index v : rec.hidden) CHECK(t.is_hidden(v));
+  check_valid(t);
+  // A light point next to the heavy one is hidden itself.
+  t.insert(WeightedPoint3{{2.6, 2.5, 2.5}, 0.0}, NONE, &o);
+  CHECK(o == InsertOutcome::hidden);
+  check_valid(t);
+  // Hidden points survive later insertions that destroy their cells.
+  const auto more = weighted(random_points3(scaled(2000), Distribution::uniform, 9), 1e-3, 4);
+  for (auto p : more) {
+    p.p = 5.0 * p.p;
+    t.insert(p);
+  }
+  check_valid(t);
+}
+
+TEST_CASE("triangulation3 regular: equal points with different weights") {
+  const auto base = random_points3(scaled(800), Distribution::uniform, 12);
+  Triangulation3 t(Triangulation3::Kind::regular);
+  const auto ids = t.insert(weighted(base, 1e-4, 5));
+  InsertOutcome o;
+  // Pick three points that are vertices.
+  std::vector<Index> vs;
+  for (const Index v : ids)
+    if (t.is_vertex(v) && vs.size() < 3) vs.push_back(v);
+  REQUIRE(vs.size() == 3);
+  const Index v = t.insert(WeightedPoint3{t.point(vs[0]), t.weight(vs[0])}, NONE, &o);
+  CHECK(o == InsertOutcome::duplicate);
+  CHECK(v == vs[0]);
+  t.insert(WeightedPoint3{t.point(vs[1]), t.weight(vs[1]) - 1.0}, NONE, &o);
+  CHECK(o == InsertOutcome::hidden);
+  const Index heavy = t.insert(WeightedPoint3{t.point(vs[2]), t.weight(vs[2]) + 1e-3}, NONE, &o);
+  CHECK(o == InsertOutcome::inserted);
+  CHECK(t.is_vertex(heavy));
+  CHECK(t.is_hidden(vs[2]));
+  check_valid(t);
+  // Batch of repeated points with random weights.
+  std::vector<WeightedPoint3> rep;
+  std::mt19937_64 rng(8);
+  std::uniform_real_distribution<double> u(0, 1e-3);
+  for (int r = 0; r < 3; ++r)
+    for (std::size_t i = 0; i < base.size(); i += 3) rep.push_back({base[i], u(rng)});
+  Triangulation3 t2(Triangulation3::Kind::regular);
+  t2.insert(rep);
+  check_valid(t2);
+}
+
+TEST_CASE("triangulation3 regular: gaussian clusters and grids with weights") {
+  for (const Distribution d : {Distribution::gaussian, Distribution::grid}) {
+    auto p = random_points3(scaled(4000), d, 13);
+    Triangulation3 t(Triangulation3::Kind::regular);
+    t.insert(weighted(p, d == Distribution::grid ? 0.3 : 1e-4, 6));
+    check_valid(t);
+  }
+  // Grid with all-equal weights: cospherical everywhere, decided by the perturbation.
+  auto g = random_points3(343, Distribution::grid, 0);
+  std::vector<WeightedPoint3> w;
+  for (const auto& p : g) w.push_back({p, 0.25});
+  Triangulation3 t(Triangulation3::Kind::regular);
+  t.insert(w);
+  CHECK(t.number_of_hidden_points() == 0);
+  check_valid(t);
+}
+
+TEST_CASE("triangulation3 regular: weighted points in a Delaunay triangulation are rejected") {
+  Triangulation3 t;
+  std::vector<WeightedPoint3> w = {{{0, 0, 0}, 1}, {{1, 0, 0}, 1}, {{0, 1, 0}, 1}, {{0, 0, 1}, 1}};
+  CHECK_THROWS_AS(t.insert(w), InvalidInput);
+  Triangulation3 r(Triangulation3::Kind::regular);
+  w[2].w = std::nan("");
+  CHECK_THROWS_AS(r.insert(w), InvalidInput);
+}
+
+TEST_CASE("triangulation3 filters: certified signs equal the exact predicates") {
+  std::mt19937_64 rng(99);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::uniform_int_distribution<int> gi(0, 3);
+  int decided = 0, total = 0;
+  for (int it = 0; it < 200000; ++it) {
+    Point3 p[5];
+    const int mode = it % 4;
+    for (auto& q : p) {
+      if (mode == 0) q = {u(rng), u(rng), u(rng)};
+      else if (mode == 1) q = {double(gi(rng)), double(gi(rng)), double(gi(rng))};  // degenerate
+      else if (mode == 2) q = {1e-3 * u(rng) + 1, 1e-3 * u(rng) + 1, 1e-12 * u(rng)};  // flat
+      else q = {std::ldexp(u(rng), 90), std::ldexp(u(rng), 90), std::ldexp(u(rng), 90)};
+    }
+    ++total;
+    const Sign fo = tessera::delaunay::detail::orient3d_filter(p[0], p[1], p[2], p[3]);
+    const Sign eo = kernel::orient3d(p[0], p[1], p[2], p[3]);
+    if (fo != Sign::ZERO) {
+      REQUIRE(fo == eo);
+      ++decided;
+    }
+    const Sign fi = tessera::delaunay::detail::insphere_filter(p[0], p[1], p[2], p[3], p[4]);
+    if (fi != Sign::ZERO) REQUIRE(fi == kernel::insphere(p[0], p[1], p[2], p[3], p[4]));
+  }
+  CHECK(decided > total / 2);
+}

@@ -1,0 +1,66 @@
+// SPDX-License-Identifier: MIT
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <limits>
+#include <cstring>
+#include <random>
+
+#include "io_test_helpers.h"
+
+namespace iod = tessera::io::detail;
+
+TEST_CASE("io_util: shortest decimal forms read back to the same double") {
+  std::mt19937_64 rng(7);
+  for (int k = 0; k < 20000; ++k) {
+    std::uint64_t bits = rng();
+    double v;
+    std::memcpy(&v, &bits, 8);
+    if (!std::isfinite(v)) continue;
+    std::string s;
+    iod::append_double(s, v);
+    double r;
+    REQUIRE(iod::parse_double(s, r));
+    CHECK(std::memcmp(&r, &v, 8) == 0);
+  }
+}
+
+TEST_CASE("io_util: number parsing takes whole tokens only") {
+  double d;
+  std::int64_t i;
+  CHECK(iod::parse_double("+1.5", d));
+  CHECK(d == 1.5);
+  CHECK(!iod::parse_double("1.5x", d));
+  CHECK(!iod::parse_double("", d));
+  CHECK(!iod::parse_double("++1", d));
+  CHECK(iod::parse_double("1e999", d));
+  CHECK(std::isinf(d));
+  CHECK(iod::parse_int64("-42", i));
+  CHECK(i == -42);
+  CHECK(!iod::parse_int64("4.2", i));
+  CHECK(!iod::parse_int64("99999999999999999999", i));
+}
+
+TEST_CASE("io_util: gzip round trip, truncation and corruption") {
+  std::string data;
+  for (int k = 0; k < 100000; ++k) data += static_cast<char>(k * 31 % 251);
+  const std::string gz = iod::gzip_compress(data);
+  CHECK(iod::is_gzip(gz));
+  CHECK(iod::gunzip(gz, data.size(), "x") == data);
+  CHECK(iod::gunzip(gz, 100, "x") == data.substr(0, 100));
+  CHECK(iod::gunzip(gz + gz, 2 * data.size(), "x") == data + data);  // concatenated members
+  IO_CHECK_INVALID(iod::gunzip(gz.substr(0, gz.size() / 2), data.size(), "half.gz"), "half.gz: truncated gzip data");
+  std::string bad = gz;
+  bad[12] = static_cast<char>(bad[12] ^ 0x55);
+  bad[13] = static_cast<char>(bad[13] ^ 0x55);
+  IO_CHECK_INVALID(iod::gunzip(bad, data.size(), "bad.gz"), "bad.gz");
+}
+
+TEST_CASE("io_util: extensions") {
+  CHECK(iod::lower_extension("a/B.OBJ") == ".obj");
+  CHECK(iod::lower_extension("x.inr.GZ") == ".inr.gz");
+  CHECK(iod::lower_extension("dir.d/noext") == "");
+  CHECK(iod::lower_extension(".hidden") == "");
+  CHECK(iod::directory_of("a/b/c.nhdr") == "a/b/");
+  CHECK(iod::directory_of("c.nhdr") == "");
+}

@@ -1,0 +1,207 @@
+// SPDX-License-Identifier: MIT
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <random>
+#include <set>
+#include <string>
+
+#include "tessera/common/error.h"
+#include "tessera/oracles/label_image_oracle.h"
+
+using namespace tessera;
+using namespace tessera::oracles;
+
+namespace {
+
+constexpr double kS = 0.05;  // voxel size
+
+/// 40^3 voxels over [-1, 1]^3: a ball of radius 0.8 split by the plane z = 0.1 into label 1
+/// (below) and 2 (above), an inner ball of label 3 inside the label-1 half, and a label-0 cavity
+/// inside the label-2 half.
+int truth(const Point3& p) {
+  if (distance(p, {0.3, 0, -0.3}) < 0.2) return 3;
+  if (distance(p, {-0.3, 0.05, 0.45}) < 0.15) return 0;
+  if (norm(p) >= 0.8) return 0;
+  return p.z < 0.1 ? 1 : 2;
+}
+
+LabelImage make_image() {
+  LabelImage im;
+  im.dims = {40, 40, 40};
+  im.spacing = {kS, kS, kS};
+  im.origin = {-1 + kS / 2, -1 + kS / 2, -1 + kS / 2};
+  im.labels.resize(40 * 40 * 40);
+  for (std::size_t k = 0; k < 40; ++k)
+    for (std::size_t j = 0; j < 40; ++j)
+      for (std::size_t i = 0; i < 40; ++i)
+        im.labels[im.index(i, j, k)] =
+            truth({im.origin[0] + double(i) * kS, im.origin[1] + double(j) * kS, im.origin[2] + double(k) * kS});
+  return im;
+}
+
+std::string error_of(const LabelImage& im) {
+  try {
+    LabelImageOracle o(im);
+  } catch (const InvalidInput& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST_CASE("label_image_oracle: labels are the voxel labels, 0 outside the image") {
+  const LabelImage im = make_image();
+  const LabelImageOracle o(im);
+  CHECK(o.labels() == std::vector<int>{1, 2, 3});
+  CHECK(o.bbox().lo.x == doctest::Approx(-1.0));
+  CHECK(o.bbox().hi.z == doctest::Approx(1.0));
+  for (std::size_t k = 0; k < 40; k += 3)
+    for (std::size_t j = 0; j < 40; j += 3)
+      for (std::size_t i = 0; i < 40; i += 3) {
+        const Point3 c{im.origin[0] + double(i) * kS, im.origin[1] + double(j) * kS, im.origin[2] + double(k) * kS};
+        CHECK(o.label(c) == im.at(i, j, k));
+        CHECK(o.label(c + Point3{0.024, -0.024, 0.02}) == im.at(i, j, k));  // same voxel
+      }
+  CHECK(o.label({1.2, 0, 0}) == 0);
+  CHECK(o.label({0, 0, -1.0001}) == 0);
+  CHECK(o.bipolar({0, 0, -0.5}, {0, 0, 0.5}));
+  CHECK_FALSE(o.bipolar({0, 0, -0.5}, {0, 0.1, -0.5}));
+}
+
+TEST_CASE("label_image_oracle: intersect returns the first label change, on a voxel face") {
+  const LabelImageOracle o(make_image());
+  std::mt19937 rng(2);
+  std::uniform_real_distribution<double> u(-1.1, 1.1);
+  int hits = 0;
+  for (int n = 0; n < 3000; ++n) {
+    const Point3 a{u(rng), u(rng), u(rng)}, b{u(rng), u(rng), u(rng)};
+    const auto x = o.intersect(a, b);
+    const Point3 d = b - a;
+    const double len = norm(d);
+    // Brute force: fine sampling of the labels along the segment.
+    const int m = int(len / (kS / 40)) + 1;
+    double t_sampled = -1;
+    for (int s = 1; s <= m; ++s)
+      if (o.label(a + (double(s) / m) * d) != o.label(a)) {
+        t_sampled = double(s) / m;
+        break;
+      }
+    if (t_sampled >= 0) REQUIRE(x.has_value());  // a detected change is never missed
+    if (!x) continue;
+    ++hits;
+    CHECK(x->label_before == o.label(a));
+    CHECK(x->label_before != x->label_after);
+    CHECK(x->patch == pair_patch_id(x->label_before, x->label_after));
+    // Exactly at a label change: the labels just before and after the point.
+    const double eps = 1e-9 / len;
+    CHECK(o.label(a + (x->t - eps) * d) == x->label_before);
+    CHECK(o.label(a + (x->t + eps) * d) == x->label_after);
+    // Not later than the sampled first change (it may be earlier: a corner clipped between
+    // two samples).
+    if (t_sampled >= 0) CHECK(x->t <= t_sampled + 1e-12);
+  }
+  CHECK(hits > 1000);
+}
+
+TEST_CASE("label_image_oracle: segments through voxel edges and corners") {
+  const LabelImageOracle o(make_image());
+  // Along a line of voxel corners, from outside the image into the ball.
+  const auto x = o.intersect({-1.5, -1.5, -1.5}, {0, 0, 0});
+  REQUIRE(x.has_value());
+  CHECK(x->label_before == 0);
+  CHECK(x->label_after == 1);
+  CHECK(norm(x->point) == doctest::Approx(0.8).epsilon(0.1));
+  // A segment entirely outside the image, and one that stays in one label.
+  CHECK_FALSE(o.intersect({1.5, 0, 0}, {2, 0, 0}).has_value());
+  CHECK_FALSE(o.intersect({0, 0, -0.4}, {0, 0.1, -0.4}).has_value());
+  // Leaving the image from a nonzero voxel: a full image.
+  LabelImage full;
+  full.dims = {3, 3, 3};
+  full.labels.assign(27, 5);
+  const LabelImageOracle f(full);
+  const auto y = f.intersect({1, 1, 1}, {4, 1, 1});
+  REQUIRE(y.has_value());
+  CHECK(y->point.x == doctest::Approx(2.5));
+  CHECK(y->label_before == 5);
+  CHECK(y->label_after == 0);
+  const auto r = f.intersect_ray({1, 1, 1}, {0, 0, -1});
+  REQUIRE(r.has_value());
+  CHECK(r->point.z == doctest::Approx(-0.5));
+}
+
+TEST_CASE("label_image_oracle: initial points cover every component of every label") {
+  const LabelImageOracle o(make_image());
+  const auto pts = o.initial_points(1);
+  // label 1, label 2, label 3 and the label-0 cavity.
+  REQUIRE(pts.size() == 4);
+  std::set<int> comps;
+  bool cavity = false;
+  for (const auto& p : pts) {
+    comps.insert(p.component);
+    // Exactly on a boundary: the lower-z face of the component's first voxel.
+    const int above = o.label(p.point + Point3{0, 0, 1e-9}), below = o.label(p.point - Point3{0, 0, 1e-9});
+    CHECK(above != below);
+    if (above == 0 && distance(p.point, {-0.3, 0.05, 0.45}) < 0.15 + kS) cavity = true;
+  }
+  CHECK(comps.size() == 4);
+  CHECK(cavity);
+  // Extras are spread on the boundary.
+  const auto more = o.initial_points(30);
+  CHECK(more.size() == 30);
+  for (const auto& p : more) {
+    bool on = false;
+    for (int ax = 0; ax < 3; ++ax) {
+      Point3 e{0, 0, 0};
+      e[std::size_t(ax)] = 1e-9;
+      if (o.label(p.point + e) != o.label(p.point - e)) on = true;
+    }
+    CHECK(on);
+    CHECK(p.component >= 0);
+    CHECK(p.component < 4);
+  }
+  // Two blobs of the same label are two components.
+  LabelImage two;
+  two.dims = {10, 4, 4};
+  two.labels.assign(160, 0);
+  two.labels[two.index(2, 1, 1)] = 7;
+  two.labels[two.index(7, 2, 2)] = 7;
+  const auto tp = LabelImageOracle(two).initial_points(1);
+  CHECK(tp.size() == 2);
+}
+
+TEST_CASE("label_image_oracle: invalid images are rejected") {
+  LabelImage zero;
+  zero.dims = {4, 4, 4};
+  zero.labels.assign(64, 0);
+  CHECK(error_of(zero) == "nothing to mesh: image has no nonzero label");
+  LabelImage wrong = zero;
+  wrong.labels.resize(63);
+  CHECK(error_of(wrong).find("63 labels for 4x4x4 voxels") != std::string::npos);
+  LabelImage negative = zero;
+  negative.labels[negative.index(1, 2, 3)] = -4;
+  CHECK(error_of(negative).find("label -4 at voxel (1, 2, 3) is negative") != std::string::npos);
+  LabelImage spacing = zero;
+  spacing.labels[0] = 1;
+  spacing.spacing = {1, 0, 1};
+  CHECK(error_of(spacing).find("spacing") != std::string::npos);
+  LabelImage empty;
+  CHECK(!error_of(empty).empty());
+}
+
+TEST_CASE("oracle: pair patch ids are stable and invertible") {
+  CHECK(pair_patch_id(0, 1) == 0);
+  CHECK(pair_patch_id(2, 0) == 1);
+  CHECK(pair_patch_id(1, 2) == 2);
+  std::set<int> ids;
+  for (int hi = 1; hi < 60; ++hi)
+    for (int lo = 0; lo < hi; ++lo) {
+      const int id = pair_patch_id(lo, hi);
+      CHECK(pair_patch_id(hi, lo) == id);
+      CHECK(patch_labels(id) == std::make_pair(lo, hi));
+      ids.insert(id);
+    }
+  CHECK(ids.size() == 59 * 60 / 2);
+  CHECK(patch_labels(pair_patch_id(46339, 46340)) == std::make_pair(46339, 46340));
+}

@@ -1,0 +1,315 @@
+// SPDX-License-Identifier: MIT
+#include <doctest/doctest.h>
+
+#include <chrono>
+#include <cmath>
+#include <random>
+#include <set>
+#include <sstream>
+#include <string>
+
+#include "tessera/common/error.h"
+#include "tessera/io/obj.h"
+#include "tessera/oracles/surface_oracle.h"
+#include "tessera/oracles/triangle_tests.h"
+
+using namespace tessera;
+using namespace tessera::oracles;
+
+namespace {
+
+/// Axis-aligned cube [c - h, c + h]^3, 12 triangles oriented outward (or inward).
+void add_cube(TriangleSurface& s, Point3 c, double h, bool outward = true) {
+  const Index base = Index(s.vertices.size());
+  for (int k = 0; k < 8; ++k)
+    s.vertices.push_back({c.x + ((k & 1) ? h : -h), c.y + ((k & 2) ? h : -h), c.z + ((k & 4) ? h : -h)});
+  // Quads (counter-clockwise seen from outside).
+  const int quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  for (const auto& q : quads) {
+    std::array<Index, 3> t1{base + Index(q[0]), base + Index(q[1]), base + Index(q[2])};
+    std::array<Index, 3> t2{base + Index(q[0]), base + Index(q[2]), base + Index(q[3])};
+    if (!outward) {
+      std::swap(t1[1], t1[2]);
+      std::swap(t2[1], t2[2]);
+    }
+    s.triangles.push_back(t1);
+    s.triangles.push_back(t2);
+  }
+}
+
+TriangleSurface octahedron() {
+  TriangleSurface s;
+  s.vertices = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  for (int sx = 0; sx < 2; ++sx)
+    for (int sy = 0; sy < 2; ++sy)
+      for (int sz = 0; sz < 2; ++sz) {
+        std::array<Index, 3> t{Index(sx), Index(2 + sy), Index(4 + sz)};
+        // Outward iff the permutation parity matches the octant's sign parity.
+        if ((sx + sy + sz) % 2 == 0) std::swap(t[1], t[2]);
+        s.triangles.push_back(t);
+      }
+  return s;
+}
+
+std::string edge_str(Index a, Index b) {
+  std::ostringstream os;
+  os << "(" << std::min(a, b) << ", " << std::max(a, b) << ")";
+  return os.str();
+}
+
+std::string error_of(const TriangleSurface& s) {
+  try {
+    SurfaceOracle o(s);
+  } catch (const InvalidInput& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST_CASE("triangle_tests: exact segment-triangle classification") {
+  const Point3 a{0, 0, 0}, b{1, 0, 0}, c{0, 1, 0};
+  CHECK(segment_triangle({0.2, 0.2, -1}, {0.2, 0.2, 1}, a, b, c) == SegmentTriangle::Proper);
+  CHECK(segment_triangle({0.5, 0.5, -1}, {0.5, 0.5, 1}, a, b, c) == SegmentTriangle::Touch);  // edge
+  CHECK(segment_triangle({0, 0, -1}, {0, 0, 1}, a, b, c) == SegmentTriangle::Touch);  // vertex
+  CHECK(segment_triangle({0.6, 0.6, -1}, {0.6, 0.6, 1}, a, b, c) == SegmentTriangle::Disjoint);
+  CHECK(segment_triangle({0.2, 0.2, 0}, {0.2, 0.2, 1}, a, b, c) == SegmentTriangle::Touch);  // end on it
+  CHECK(segment_triangle({-1, 0.2, 0}, {1, 0.2, 0}, a, b, c) == SegmentTriangle::Coplanar);
+  CHECK(segment_triangle({-1, 2, 0}, {1, 2, 0}, a, b, c) == SegmentTriangle::Disjoint);
+  CHECK(triangles_meet(a, b, c, {0.1, 0.1, -1}, {0.1, 0.1, 1}, {5, 5, 0}));
+  CHECK_FALSE(triangles_meet(a, b, c, {0.1, 0.1, 0.1}, {1, 0.1, 1}, {0.1, 1, 1}));
+}
+
+TEST_CASE("surface_oracle: inside test is exact on a cube, also on the planes of its faces") {
+  TriangleSurface s;
+  add_cube(s, {0, 0, 0}, 1.0);
+  const SurfaceOracle o(s);
+  CHECK(o.components() == 1);
+  int checked = 0;
+  for (int i = -6; i <= 6; ++i)
+    for (int j = -6; j <= 6; ++j)
+      for (int k = -6; k <= 6; ++k) {
+        const Point3 p{0.25 * i, 0.25 * j, 0.25 * k};
+        const double m = std::max({std::abs(p.x), std::abs(p.y), std::abs(p.z)});
+        if (m == 1.0) continue;  // on the surface
+        CHECK(o.label(p) == (m < 1.0 ? 1 : 0));
+        ++checked;
+      }
+  CHECK(checked > 1500);
+}
+
+TEST_CASE("surface_oracle: inside test is exact on an octahedron grid") {
+  const SurfaceOracle o(octahedron());
+  for (int i = -8; i <= 8; ++i)
+    for (int j = -8; j <= 8; ++j)
+      for (int k = -8; k <= 8; ++k) {
+        const Point3 p{0.125 * i, 0.125 * j, 0.125 * k};
+        const double l1 = std::abs(p.x) + std::abs(p.y) + std::abs(p.z);
+        if (l1 == 1.0) continue;
+        CHECK(o.label(p) == (l1 < 1.0 ? 1 : 0));
+      }
+}
+
+TEST_CASE("surface_oracle: nested surfaces count the enclosing components") {
+  TriangleSurface s;
+  add_cube(s, {0, 0, 0}, 2.0);
+  add_cube(s, {0.2, 0.1, 0}, 0.5, /*outward=*/false);  // inner one given inward: still counted
+  const SurfaceOracle o(s);
+  CHECK(o.components() == 2);
+  CHECK(o.label({0.2, 0.1, 0}) == 2);
+  CHECK(o.label({1.5, 0, 0}) == 1);
+  CHECK(o.label({3, 0, 0}) == 0);
+  CHECK(o.label({1e6, -1e6, 0}) == 0);
+  const auto pts = o.initial_points(2);
+  std::set<int> comps;
+  for (const auto& p : pts) comps.insert(p.component);
+  CHECK(comps.size() == 2);
+  // A segment from outside to the inner cube: first hit on the outer cube, labels 0 -> 1.
+  const auto x = o.intersect({-3, 0.1, 0.05}, {0.2, 0.1, 0.05});
+  REQUIRE(x.has_value());
+  CHECK(x->point.x == doctest::Approx(-2.0));
+  CHECK(x->label_before == 0);
+  CHECK(x->label_after == 1);
+  CHECK(x->patch == 0);
+  const auto y = o.intersect({1.5, 0.1, 0.05}, {0.2, 0.1, 0.05});
+  REQUIRE(y.has_value());
+  CHECK(y->point.x == doctest::Approx(0.7));
+  CHECK(y->label_before == 1);
+  CHECK(y->label_after == 2);
+  CHECK(y->patch == 1);
+}
+
+TEST_CASE("surface_oracle: first hits against a cube, through edges and along faces") {
+  TriangleSurface s;
+  add_cube(s, {0, 0, 0}, 1.0);
+  const SurfaceOracle o(s);
+  // Through the edge x = y = -1.
+  auto e = o.intersect({-2, -2, 0.3}, {0, 0, 0.3});
+  REQUIRE(e.has_value());
+  CHECK(e->point.x == doctest::Approx(-1.0));
+  CHECK(e->point.y == doctest::Approx(-1.0));
+  CHECK(e->label_before == 0);
+  CHECK(e->label_after == 1);
+  // Along the plane of the top face: the top triangles (coplanar) are not reported, the first
+  // contact is the top edge of the face x = -1; just past it the segment runs on the surface,
+  // where the label is one of the two adjacent ones.
+  auto f = o.intersect({-2, 0.25, 1}, {2, 0.25, 1});
+  REQUIRE(f.has_value());
+  CHECK(f->point.x == doctest::Approx(-1.0));
+  CHECK(f->label_before == 0);
+  CHECK((f->label_after == 0 || f->label_after == 1));
+  // A tangential touch at the edge x = -1, z = 1 from outside to outside: equal labels.
+  auto g = o.intersect({-2, 0.25, 0}, {0, 0.25, 2});
+  REQUIRE(g.has_value());
+  CHECK(g->point.x == doctest::Approx(-1.0));
+  CHECK(g->point.z == doctest::Approx(1.0));
+  CHECK(g->label_before == 0);
+  CHECK(g->label_after == 0);
+  CHECK_FALSE(o.intersect({-2, 0.25, 1.5}, {2, 0.25, 1.5}).has_value());
+  // Random segments against the analytic slab answer.
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-2, 2);
+  int hits = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const Point3 a{u(rng), u(rng), u(rng)}, b{u(rng), u(rng), u(rng)};
+    const bool a_in = std::max({std::abs(a.x), std::abs(a.y), std::abs(a.z)}) < 1;
+    const auto slab = clip_to_box(a, b, {{-1, -1, -1}, {1, 1, 1}}, 0.0, 1.0);
+    const auto x = o.intersect(a, b);
+    std::optional<double> expect;
+    if (slab) {
+      if (a_in) {
+        if (slab->second < 1.0) expect = slab->second;
+      } else {
+        expect = slab->first;
+      }
+    }
+    REQUIRE(x.has_value() == expect.has_value());
+    if (x) {
+      ++hits;
+      CHECK(std::abs(x->t - *expect) < 1e-12);
+      CHECK(x->label_before == (a_in ? 1 : 0));
+      CHECK(o.intersect_ray(a, b - a).has_value());
+    }
+  }
+  CHECK(hits > 500);
+}
+
+TEST_CASE("surface_oracle: invalid input names the edge or triangle") {
+  TriangleSurface cube;
+  add_cube(cube, {0, 0, 0}, 1.0);
+  CHECK(error_of(cube).empty());
+
+  TriangleSurface open = cube;
+  const auto removed = open.triangles.back();
+  open.triangles.pop_back();
+  const std::string eo = error_of(open);
+  CHECK(eo.find("open boundary edge (") != std::string::npos);
+  const std::string e01 = edge_str(removed[0], removed[1]);
+  const std::string e12 = edge_str(removed[1], removed[2]);
+  const std::string e20 = edge_str(removed[2], removed[0]);
+  CHECK((eo.find(e01) != std::string::npos || eo.find(e12) != std::string::npos ||
+         eo.find(e20) != std::string::npos));
+
+  TriangleSurface fin = cube;  // a third triangle on the edge (0, 2)
+  fin.vertices.push_back({-3, -3, -3});
+  fin.triangles.push_back({0, 2, Index(fin.vertices.size() - 1)});
+  CHECK(error_of(fin).find("non-manifold edge (0, 2) shared by 3 triangles") != std::string::npos);
+
+  TriangleSurface flipped = cube;
+  std::swap(flipped.triangles[3][1], flipped.triangles[3][2]);
+  const std::string ef = error_of(flipped);
+  CHECK(ef.find("inconsistent orientation at edge") != std::string::npos);
+  CHECK(ef.find("3") != std::string::npos);
+
+  TriangleSurface degenerate = cube;
+  degenerate.vertices.push_back({0.5, 0.5, 0.5});
+  degenerate.vertices.push_back({0.75, 0.75, 0.75});
+  degenerate.vertices.push_back({1.5, 1.5, 1.5});
+  const Index n = Index(degenerate.vertices.size());
+  degenerate.triangles.push_back({n - 3, n - 2, n - 1});
+  CHECK(error_of(degenerate).find("triangle 12 is degenerate (collinear vertices") != std::string::npos);
+
+  TriangleSurface bad_index = cube;
+  bad_index.triangles[5][1] = 99;
+  CHECK(error_of(bad_index).find("triangle 5 has vertex index 99 out of range") != std::string::npos);
+
+  TriangleSurface overlap;
+  add_cube(overlap, {0, 0, 0}, 1.0);
+  add_cube(overlap, {0.5, 0.3, 0.2}, 1.0);
+  const std::string es = error_of(overlap);
+  CHECK(es.find("self-intersection between triangles") != std::string::npos);
+  // The two named triangles really meet (one from each cube).
+  const auto pos = es.find("triangles ");
+  int i = -1, j = -1;
+  REQUIRE(std::sscanf(es.c_str() + pos, "triangles %d and %d", &i, &j) == 2);
+  CHECK(i < 12);
+  CHECK(j >= 12);
+  const auto& V = overlap.vertices;
+  const auto& ti = overlap.triangles[std::size_t(i)];
+  const auto& tj = overlap.triangles[std::size_t(j)];
+  CHECK(triangles_meet(V[ti[0]], V[ti[1]], V[ti[2]], V[tj[0]], V[tj[1]], V[tj[2]]));
+
+  // Two cubes touching along a face region also self-intersect; disjoint cubes do not.
+  TriangleSurface touching;
+  add_cube(touching, {0, 0, 0}, 1.0);
+  add_cube(touching, {2, 0.5, 0}, 1.0);
+  CHECK(error_of(touching).find("self-intersection") != std::string::npos);
+  TriangleSurface apart;
+  add_cube(apart, {0, 0, 0}, 1.0);
+  add_cube(apart, {2.001, 0.5, 0}, 1.0);
+  CHECK(error_of(apart).empty());
+
+  // A fold: a face pushed through the opposite face (a tetrahedron-like spike through the
+  // cube) - make one vertex of the cube cross the far face.
+  TriangleSurface dent = cube;
+  dent.vertices[7] = {-1.5, -0.2, -0.3};  // corner (1,1,1) pulled through to the other side
+  CHECK(error_of(dent).find("self-intersection") != std::string::npos);
+}
+
+TEST_CASE("surface_oracle: shared meshes validate, label and intersect consistently") {
+  for (const std::string name : {"spot.obj", "fandisk.obj", "rocker-arm.obj"}) {
+    CAPTURE(name);
+    TriangleSurface s = io::read_obj(TESSERA_SHARED_DATA_DIR "/meshes/" + name);
+    const auto t0 = std::chrono::steady_clock::now();
+    const SurfaceOracle o(s);
+    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    MESSAGE(name << ": " << s.triangles.size() << " triangles, build + validation " << secs << " s");
+    CHECK(o.components() == 1);
+    const auto pts = o.initial_points(16);
+    CHECK(pts.size() == 16);
+    // Monte-Carlo volume from label() against the exact signed volume of the mesh.
+    double vol = 0;
+    for (const auto& t : s.triangles)
+      vol += dot(s.vertices[t[0]], cross(s.vertices[t[1]], s.vertices[t[2]])) / 6.0;
+    vol = std::abs(vol);
+    const Box3 b = o.bbox();
+    const Point3 ext = b.hi - b.lo;
+    const double box_vol = ext.x * ext.y * ext.z;
+    std::mt19937 rng(1);
+    std::uniform_real_distribution<double> u(0, 1);
+    const int n = 20000;
+    int inside = 0;
+    std::vector<Point3> samples;
+    for (int i = 0; i < n; ++i) {
+      const Point3 p{b.lo.x + u(rng) * ext.x, b.lo.y + u(rng) * ext.y, b.lo.z + u(rng) * ext.z};
+      const int l = o.label(p);
+      CHECK((l == 0 || l == 1));
+      inside += l;
+      if (i < 400) samples.push_back(p);
+    }
+    const double frac = vol / box_vol;
+    const double sigma = std::sqrt(frac * (1 - frac) / n);
+    CHECK(std::abs(double(inside) / n - frac) < 4 * sigma);
+    // Bipolar segments always give a hit with consistent labels.
+    for (std::size_t i = 0; i + 1 < samples.size(); ++i) {
+      const Point3 &a = samples[i], &c = samples[i + 1];
+      if (!o.bipolar(a, c)) continue;
+      const auto x = o.intersect(a, c);
+      REQUIRE(x.has_value());
+      CHECK(x->label_before == o.label(a));
+      CHECK(x->label_before != x->label_after);
+      CHECK(x->primitive < s.triangles.size());
+    }
+  }
+}

@@ -1,0 +1,154 @@
+// SPDX-License-Identifier: MIT
+// Volume meshing by Delaunay refinement (Oudot-Rineau-Yvinec; refine/mesher.h): volume accuracy,
+// orientation, cell criteria away from surface balls, and agreement of the tet complex's
+// boundary with the restricted Delaunay surface. TESSERA_TEST_SCALE >= 2 runs the
+// release-scale cases.
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <map>
+#include <set>
+#include <string>
+
+#include "tessera/kernel/predicates.h"
+#include "tessera/oracles/implicit_oracle.h"
+#include "tessera/refine/mesher.h"
+#include "tessera/refine/restricted_complex.h"
+
+using namespace tessera;
+
+namespace {
+double scale() {
+  const char* s = std::getenv("TESSERA_TEST_SCALE");
+  const double v = s ? std::atof(s) : 1.0;
+  return v > 0 ? v : 1.0;
+}
+
+refine::MeshOptions volume_options(double size) {
+  refine::MeshOptions o;
+  o.facet.angle_deg = 30;
+  o.facet.size = size;
+  o.facet.distance = size / 10;
+  o.cell.radius_edge_ratio = 2;
+  o.cell.size = size;
+  o.validate = true;
+  o.budget.max_seconds = 300;
+  return o;
+}
+
+using Tri = std::array<Index, 3>;
+Tri sorted(Tri t) {
+  std::sort(t.begin(), t.end());
+  return t;
+}
+
+// Facets of the tet complex that are not shared by two tets of the same label.
+std::set<Tri> complex_boundary(const TetMesh& m) {
+  std::map<Tri, std::vector<int>> seen;
+  for (std::size_t i = 0; i < m.tets.size(); ++i) {
+    const auto& t = m.tets[i];
+    for (int k = 0; k < 4; ++k) {
+      Tri f;
+      int j = 0;
+      for (int l = 0; l < 4; ++l)
+        if (l != k) f[j++] = t[l];
+      seen[sorted(f)].push_back(m.tet_labels[i]);
+    }
+  }
+  std::set<Tri> out;
+  for (const auto& [f, labels] : seen)
+    if (labels.size() == 1 || labels[0] != labels[1]) out.insert(f);
+  return out;
+}
+
+void check_volume_mesh(const refine::MeshResult& r, const refine::MeshOptions& opt) {
+  INFO(r.validation_message);
+  CHECK(r.status == refine::MeshStatus::Done);
+  CHECK(r.triangulation_valid);
+  CHECK(r.complex_valid);
+  const TetMesh& m = r.volume;
+  REQUIRE(!m.tets.empty());
+  REQUIRE(m.tet_labels.size() == m.tets.size());
+  REQUIRE(m.triangle_patches.size() == m.triangles.size());
+  // Positive orientation (exact predicate) and labels.
+  int negative = 0, unlabeled = 0;
+  for (std::size_t i = 0; i < m.tets.size(); ++i) {
+    const auto& t = m.tets[i];
+    if (kernel::orient3d(m.vertices[t[0]], m.vertices[t[1]], m.vertices[t[2]], m.vertices[t[3]]) !=
+        Sign::POSITIVE)
+      ++negative;
+    if (m.tet_labels[i] <= 0) ++unlabeled;
+  }
+  CHECK(negative == 0);
+  CHECK(unlabeled == 0);
+  // Boundary of the tet complex == the restricted Delaunay surface (as index triples).
+  std::set<Tri> tris;
+  for (const auto& t : m.triangles) tris.insert(sorted(t));
+  CHECK(tris.size() == m.triangles.size());
+  CHECK(complex_boundary(m) == tris);
+  CHECK(m.triangles.size() == r.surface.triangles.size());
+  // Cell criteria hold for every cell whose circumcenter is in no surface Delaunay ball.
+  int bad = 0;
+  const double rho = opt.cell.radius_edge_ratio;
+  for (const auto& t : m.tets) {
+    const Point3 &a = m.vertices[t[0]], &b = m.vertices[t[1]], &c = m.vertices[t[2]], &d = m.vertices[t[3]];
+    const Point3 cc = refine::tetrahedron_circumcenter(a, b, c, d);
+    const double R = distance(cc, a);
+    const Point3 p[4] = {a, b, c, d};
+    double lmin = INFINITY;
+    for (int i = 0; i < 4; ++i)
+      for (int j = i + 1; j < 4; ++j) lmin = std::min(lmin, distance(p[i], p[j]));
+    if (R <= rho * lmin * (1 + 1e-9) && R <= opt.cell.size * (1 + 1e-9)) continue;
+    bool encroaching = false;
+    for (const auto& ball : r.surface_balls)
+      if (squared_distance(cc, ball.center) < ball.radius * ball.radius * (1 + 1e-9)) {
+        encroaching = true;
+        break;
+      }
+    if (!encroaching) ++bad;
+  }
+  CHECK(bad == 0);
+  CHECK(r.surface_stats.manifold);
+  CHECK(r.surface_stats.min_facet_angle_deg >= opt.facet.angle_deg - 1e-9);
+}
+}  // namespace
+
+TEST_CASE("volume_mesher: sphere volume, orientation, cell criteria, boundary agreement") {
+  const auto oracle = oracles::ImplicitOracle::from_catalog("sphere");
+  // Default scale: size 0.1 (the surface chord error alone is ~0.6% of the volume there);
+  // release scale: size 0.05, within 0.5% of 4 pi / 3.
+  const bool release = scale() >= 2;
+  const double size = release ? 0.05 : 0.1;
+  const double tol = release ? 0.005 : 0.01;
+  const auto opt = volume_options(size);
+  const auto r = refine::mesh_domain(oracle, opt);
+  check_volume_mesh(r, opt);
+  const double exact = 4.0 * M_PI / 3.0;
+  CAPTURE(r.volume_measure);
+  CHECK(std::abs(r.volume_measure - exact) <= tol * exact);
+  CHECK(r.volume_vertices_inserted > 0);
+}
+
+TEST_CASE("volume_mesher: two spheres and a torus") {
+  for (const std::string name : {"two-spheres", "torus"}) {
+    CAPTURE(name);
+    const auto oracle = oracles::ImplicitOracle::from_catalog(name);
+    const auto opt = volume_options(0.15 / std::sqrt(scale()));
+    const auto r = refine::mesh_domain(oracle, opt);
+    check_volume_mesh(r, opt);
+    CHECK(r.surface_stats.components == (name == "two-spheres" ? 2 : 1));
+    CHECK(r.surface_stats.euler_characteristic == (name == "two-spheres" ? 4 : 0));
+  }
+}
+
+TEST_CASE("volume_mesher: radius-edge only (no cell size) still terminates and holds") {
+  const auto oracle = oracles::ImplicitOracle::from_catalog("genus2");
+  auto opt = volume_options(0.1 / std::sqrt(scale()));
+  opt.cell.size = 0;
+  const auto r = refine::mesh_domain(oracle, opt);
+  opt.cell.size = INFINITY;  // for the check only
+  check_volume_mesh(r, opt);
+  CHECK(r.surface_stats.euler_characteristic == -2);
+}

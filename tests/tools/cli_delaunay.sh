@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
+# Smoke tests of tessera-delaunay: the contract's flags, JSON keys and exit codes.
+. "$(dirname "$0")/cli_lib.sh"
+T="$BIN/tessera-delaunay"
+
+expect_exit 0 "3D uniform random, validated" -- "$T" --random 5000 --seed 3 --validate --quiet --stats-json "$WORK/u.json"
+json_check "$WORK/u.json" "all(k in j for k in ['dim','input_points','vertices','hidden_points','duplicates','finite_cells','seconds_insert','seconds_total','peak_rss_bytes','valid','predicates'])" "stats keys of the contract"
+json_check "$WORK/u.json" "j['dim']==3 and j['input_points']==5000 and j['vertices']==5000 and j['valid'] is True and j['finite_cells']>5000*5" "3D counts"
+json_check "$WORK/u.json" "j['predicates']['orient3d']['calls']>0 and 'exact' in j['predicates']['insphere']" "predicate counters"
+
+expect_exit 0 "3D grid (degenerate: cospherical and coplanar subsets)" -- "$T" --random 1000 --distribution grid --validate --quiet --stats-json "$WORK/g.json"
+json_check "$WORK/g.json" "j['vertices']==1000 and j['valid'] is True" "grid triangulated"
+expect_exit 0 "3D sphere" -- "$T" --random 2000 --distribution sphere --validate --quiet
+expect_exit 0 "3D weighted gaussian" -- "$T" --random 3000 --distribution gaussian --weighted --max-weight 1e-3 --validate --quiet --stats-json "$WORK/w.json"
+json_check "$WORK/w.json" "j['vertices']+j['hidden_points']+j['duplicates']==3000 and j['valid'] is True" "weighted accounting"
+expect_exit 0 "4D uniform, validated" -- "$T" --dim 4 --random 800 --validate --quiet --stats-json "$WORK/d4.json"
+json_check "$WORK/d4.json" "j['dim']==4 and j['vertices']==800 and j['valid'] is True" "4D counts"
+expect_exit 0 "4D weighted" -- "$T" --dim 4 --random 500 --weighted --max-weight 1e-2 --validate --quiet
+
+# Files: input, duplicates, output.
+printf '# a tetrahedron and a duplicate\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n1 0 0\n0.2 0.2 0.2\n' > "$WORK/pts.xyz"
+expect_exit 0 "--input with a duplicate, --out" -- "$T" --input "$WORK/pts.xyz" --validate --quiet --out "$WORK/pts.cells" --stats-json "$WORK/f.json"
+json_check "$WORK/f.json" "j['input_points']==6 and j['vertices']==5 and j['duplicates']==1" "duplicate merged and counted"
+[ "$(grep -c '^c ' "$WORK/pts.cells")" -ge 4 ] && echo "ok: cells written" || { echo "FAIL: cells not written"; failures=$((failures+1)); }
+
+# Bad input: one line on stderr, exit 2.
+printf '0 0 0\n1 0 0\n0 1 0\n1 1 0\n2 3 0\n' > "$WORK/flat.xyz"
+expect_exit 2 "all points coplanar" -- "$T" --input "$WORK/flat.xyz" --quiet
+expect_stderr "plane" "coplanar message"
+printf '0 0 0\n1 nan 0\n' > "$WORK/nan.xyz"
+expect_exit 2 "NaN coordinate" -- "$T" --input "$WORK/nan.xyz" --quiet
+expect_stderr "nan.xyz:2" "NaN message names file and line"
+: > "$WORK/empty.xyz"
+expect_exit 2 "empty file" -- "$T" --input "$WORK/empty.xyz" --quiet
+expect_stderr "empty" "empty message"
+expect_exit 2 "missing file" -- "$T" --input "$WORK/nope.xyz" --quiet
+expect_exit 2 "unknown distribution" -- "$T" --random 10 --distribution cubic --quiet
+expect_stderr "cubic" "distribution message"
+expect_exit 2 "bad --dim" -- "$T" --random 10 --dim 5 --quiet
+expect_exit 2 "no input" -- "$T" --quiet
+expect_exit 2 "unknown flag" -- "$T" --random 10 --frobnicate
+finish

@@ -1,0 +1,185 @@
+// SPDX-License-Identifier: MIT
+// tessera-mesh: mesh a domain (implicit surface, closed triangle surface, labeled image) by
+// Delaunay refinement. Flags and JSON keys: the design guide's stable contract.
+#include <cstdio>
+#include <memory>
+#include <sstream>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "tessera/common/error.h"
+#include "tessera/common/log.h"
+#include "tessera/common/resources.h"
+#include "tessera/io/image.h"
+#include "tessera/io/surface.h"
+#include "tessera/io/tet_mesh.h"
+#include "tessera/kernel/predicate_stats.h"
+#include "tessera/optimize/quality.h"
+#include "tessera/oracles/implicit_oracle.h"
+#include "tessera/oracles/label_image_oracle.h"
+#include "tessera/oracles/surface_oracle.h"
+#include "tessera/refine/mesher.h"
+#include "quality_json.h"
+#include "tool_support.h"
+
+using namespace tessera;
+
+namespace {
+
+struct Options {
+  std::string implicit, implicit_expr, surface, image, out, stats_json, optimize;
+  double bounding_radius = 0;
+  refine::MeshOptions mesh;
+  bool list_implicit = false, quiet = false;
+};
+
+std::unique_ptr<oracles::Oracle> make_oracle(const Options& o) {
+  const int given = int(!o.implicit.empty()) + int(!o.implicit_expr.empty()) + int(!o.surface.empty()) +
+                    int(!o.image.empty());
+  if (given != 1)
+    throw tools::UsageError("give exactly one domain: --implicit NAME, --implicit-expr EXPR, --surface FILE or --image FILE");
+  if (!o.implicit.empty()) {
+    oracles::ImplicitOptions io;
+    if (o.bounding_radius > 0) io.bounding_sphere = {{0, 0, 0}, o.bounding_radius};
+    return std::make_unique<oracles::ImplicitOracle>(oracles::ImplicitOracle::from_catalog(o.implicit, io));
+  }
+  if (!o.implicit_expr.empty()) {
+    if (!(o.bounding_radius > 0))
+      throw tools::UsageError("--implicit-expr needs --bounding-radius R > 0 (an origin-centred ball enclosing the surface)");
+    oracles::ImplicitOptions io;
+    io.bounding_sphere = {{0, 0, 0}, o.bounding_radius};
+    return std::make_unique<oracles::ImplicitOracle>(oracles::ImplicitOracle::from_expression(o.implicit_expr, io));
+  }
+  if (!o.surface.empty()) return std::make_unique<oracles::SurfaceOracle>(io::read_surface(o.surface));
+  return std::make_unique<oracles::LabelImageOracle>(io::read_image(o.image));
+}
+
+int run(Options& o) {
+  tools::configure_logging(o.quiet);
+  if (o.list_implicit) {
+    for (const auto& s : oracles::implicit_catalog())
+      std::printf("%-12s %s   (%s)\n", s.name.c_str(), s.formula.c_str(), s.description.c_str());
+    return tools::kOk;
+  }
+  if (!o.optimize.empty())
+    throw tools::UsageError("--optimize " + o.optimize + ": mesh optimizers (odt, lloyd, perturb, exude) are not available in this version");
+  if (!o.out.empty()) {
+    const bool ok = io::is_tet_mesh_file(o.out) || (o.mesh.surface_only && io::is_surface_file(o.out));
+    if (!ok)
+      throw tools::UsageError("--out " + o.out + ": unsupported extension (" +
+                              (o.mesh.surface_only ? ".mesh .vtu .msh .off .obj .ply .stl" : ".mesh .vtu .msh") + ")");
+  }
+  Timer total;
+  const auto oracle = make_oracle(o);
+  if (!o.quiet) {
+    o.mesh.progress = [](const refine::MeshProgress& p) {
+      log::progress("tessera-mesh: ", p.phase, ": ", p.vertices, " vertices, ", p.surface_facets,
+                    " surface facets, queues ", p.bad_facets, "/", p.bad_cells, ", ", p.seconds, " s");
+    };
+  }
+  kernel::reset_predicate_stats();
+  const refine::MeshResult r = refine::mesh_domain(*oracle, o.mesh);
+
+  nlohmann::json j;
+  const auto& s = r.surface_stats;
+  if (!o.mesh.surface_only) {
+    const optimize::QualityReport q = optimize::mesh_quality(r.volume);
+    j = tools::quality_json(q);
+    j["vertices"] = r.volume.vertices.size();
+  } else {
+    j["vertices"] = r.surface.vertices.size();
+    j["cells"] = 0;
+    j["min_facet_angle_deg"] = s.min_facet_angle_deg;
+  }
+  j["surface_facets"] = r.surface.triangles.size();
+  j["surface_vertices"] = s.vertices;
+  j["components"] = s.components;
+  j["euler_characteristic"] = s.euler_characteristic;
+  j["manifold"] = s.manifold;
+  j["watertight"] = s.watertight;
+  j["oriented"] = s.oriented;
+  j["min_facet_angle_deg"] = s.min_facet_angle_deg;
+  j["max_surface_distance"] = s.max_surface_distance;
+  j["max_center_distance"] = s.max_center_distance;
+  j["status"] = refine::to_string(r.status);
+  j["encroachments"] = r.encroachments;
+  j["missed_crossings"] = r.missed_crossings;
+  j["triangulation_valid"] = r.triangulation_valid;
+  j["seconds_refine"] = r.seconds_refine;
+  j["seconds_optimize"] = 0.0;
+  if (!o.out.empty()) {
+    if (!o.mesh.surface_only) {
+      io::write_tet_mesh(o.out, r.volume);
+    } else if (io::is_surface_file(o.out)) {
+      io::write_surface(o.out, r.surface);
+    } else {  // a surface in a volume-mesh format: triangles with patch refs, no cells
+      TetMesh m;
+      m.vertices = r.surface.vertices;
+      m.triangles = r.surface.triangles;
+      m.triangle_patches = r.surface.patches;
+      if (m.triangle_patches.size() != m.triangles.size()) m.triangle_patches.assign(m.triangles.size(), 1);
+      io::write_tet_mesh(o.out, m);
+    }
+  }
+  j["seconds_total"] = total.seconds();
+  j["peak_rss_bytes"] = peak_rss_bytes();
+  j["predicates"] = tools::predicate_stats_json();
+  if (!o.stats_json.empty()) tools::write_json(o.stats_json, j);
+
+  std::printf("status %s: %zu vertices, %zu surface facets, %zu cells; %d component(s), chi %ld, %s, %s\n",
+              refine::to_string(r.status), std::size_t(j["vertices"]), r.surface.triangles.size(),
+              r.volume.tets.size(), s.components, s.euler_characteristic,
+              s.manifold ? "manifold" : "NOT manifold", s.watertight ? "watertight" : "NOT watertight");
+  std::printf("min facet angle %.2f deg, max surface distance %.3g; refine %.3f s, total %.3f s, peak RSS %.1f MiB\n",
+              s.min_facet_angle_deg, s.max_surface_distance, r.seconds_refine, double(j["seconds_total"]),
+              double(peak_rss_bytes()) / (1 << 20));
+  if (!o.mesh.surface_only)
+    std::printf("dihedral min %.2f max %.2f deg, %zu cells below 10 deg, max radius-edge %.3f, volume %.6g\n",
+                double(j["min_dihedral_deg"]), double(j["max_dihedral_deg"]), std::size_t(j["cells_below_10deg"]),
+                j["max_radius_edge_ratio"].is_number() ? double(j["max_radius_edge_ratio"]) : -1.0,
+                double(j["volume"]));
+  if (o.mesh.validate && !r.triangulation_valid) {
+    std::fprintf(stderr, "tessera-mesh: validation failed: %s\n", r.validation_message.c_str());
+    return tools::kInvalidResult;
+  }
+  return tools::kOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  auto& fc = o.mesh.facet;
+  auto& cc = o.mesh.cell;
+  CLI::App app{"tessera-mesh: surface and volume meshing by Delaunay refinement"};
+  app.add_option("--implicit", o.implicit, "built-in implicit surface (see --list-implicit)");
+  app.add_option("--implicit-expr", o.implicit_expr, "implicit function f(x,y,z), negative inside");
+  app.add_option("--bounding-radius", o.bounding_radius, "radius of an origin-centred ball enclosing the surface");
+  app.add_option("--surface", o.surface, "closed triangle surface (.off .obj .stl .ply)");
+  app.add_option("--image", o.image, "labeled image (.nrrd .inr), label 0 outside");
+  app.add_flag("--list-implicit", o.list_implicit, "list the built-in implicit surfaces");
+  app.add_option("--facet-angle", fc.angle_deg, "lower bound on facet angles, degrees (default 30)");
+  app.add_option("--facet-size", fc.size, "upper bound on surface Delaunay ball radii");
+  app.add_option("--facet-distance", fc.distance, "upper bound on facet circumcenter to surface distance");
+  app.add_option("--cell-radius-edge-ratio", cc.radius_edge_ratio, "upper bound on cell radius-edge ratio (default 2)");
+  app.add_option("--cell-size", cc.size, "upper bound on cell circumradii");
+  app.add_flag("--surface-only", o.mesh.surface_only, "mesh the surface only");
+  app.add_option("--optimize", o.optimize, "optimizers, comma-separated: odt,lloyd,perturb,exude");
+  app.add_option("--seed", o.mesh.seed, "seed of randomized choices");
+  app.add_option("--max-vertices", o.mesh.budget.max_vertices, "vertex budget (status 'vertex budget' when reached)");
+  app.add_option("--max-seconds", o.mesh.budget.max_seconds, "time budget in seconds (status 'time budget')");
+  app.add_flag("--validate", o.mesh.validate, "validate the triangulation at the end; exit 3 if invalid");
+  app.add_option("--out", o.out, "output mesh (.mesh .vtu .msh; surfaces also .off .obj .ply .stl)");
+  app.add_option("--stats-json", o.stats_json, "write statistics as JSON");
+  app.add_flag("--quiet", o.quiet, "no progress on stderr");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "tessera-mesh: error: %s\n", e.what());
+    return tools::kBadInput;
+  }
+  return tools::run_tool("tessera-mesh", [&] { return run(o); });
+}

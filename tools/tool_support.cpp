@@ -1,0 +1,57 @@
+// SPDX-License-Identifier: MIT
+#include "tool_support.h"
+
+#include <cstdio>
+#include <fstream>
+
+#include "tessera/common/error.h"
+#include "tessera/common/log.h"
+#include "tessera/kernel/predicate_stats.h"
+
+namespace tessera::tools {
+
+int run_tool(const char* tool, const std::function<int()>& body) {
+  try {
+    return body();
+  } catch (const InvalidInput& e) {
+    std::fprintf(stderr, "%s: error: %s\n", tool, e.what());
+    return kBadInput;
+  } catch (const UsageError& e) {
+    std::fprintf(stderr, "%s: error: %s\n", tool, e.what());
+    return kBadInput;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "%s: internal error: out of memory\n", tool);
+    return kInternal;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: internal error: %s\n", tool, e.what());
+    return kInternal;
+  }
+}
+
+nlohmann::json predicate_stats_json() {
+  nlohmann::json j = nlohmann::json::object();
+  for (int i = 0; i < int(kernel::PredicateId::count); ++i) {
+    const auto id = kernel::PredicateId(i);
+    const auto c = kernel::predicate_stats(id);
+    if (c.calls == 0) continue;
+    j[kernel::predicate_name(id)] = {{"calls", c.calls},
+                                     {"filter_failures", c.filter_failures},
+                                     {"exact", c.exact},
+                                     {"perturbed", c.perturbed}};
+  }
+  return j;
+}
+
+void write_json(const std::string& path, const nlohmann::json& j) {
+  std::ofstream out(path);
+  if (!out) throw InvalidInput("--stats-json " + path + ": cannot open for writing");
+  out << j.dump(2) << "\n";
+  if (!out) throw InvalidInput("--stats-json " + path + ": write failed");
+}
+
+void configure_logging(bool quiet) {
+  log::set_sink({});
+  log::set_level(quiet ? log::Level::Warning : log::Level::Progress);
+}
+
+}  // namespace tessera::tools
