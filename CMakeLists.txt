@@ -53,6 +53,10 @@ install(TARGETS tessera EXPORT tesseraTargets)
 
 if(TESSERA_WITH_CGAL)
   find_package(CGAL QUIET)
+  if(CGAL_FOUND)
+    # CGAL's d-dimensional triangulations (the 4D reference) need its Eigen support target.
+    include(CGAL_Eigen3_support)
+  endif()
 endif()
 
 if(TESSERA_BUILD_TOOLS)

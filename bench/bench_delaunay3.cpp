@@ -5,7 +5,7 @@
 /// spatially sorts too) on the same points, in one program run.
 ///
 /// Cases: --n uniform points in [0,1]^3 (default 10^6), --n weighted points (weights uniform in
-/// [0, 1e-5)), a 50^3 integer grid, and 10^7 uniform points (ours only unless --with-cgal-10m).
+/// [0, 0.3 n^(-2/3)), about 0.3 x the squared mean spacing, which hides a few percent), a 50^3 integer grid, and 10^7 uniform points (ours only unless --with-cgal-10m).
 /// Every run of every case is a fork()ed child: it builds its input, records its resident set
 /// (the baseline: input points and the program), builds the triangulation, and reports the
 /// wall and user-CPU seconds of the construction (spatial sort included) and its peak RSS
@@ -19,12 +19,14 @@
 #include <CGAL/Regular_triangulation_3.h>
 
 #include <nlohmann/json.hpp>
+#include <malloc.h>
 #include <sys/resource.h>
 #include <sys/types.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -96,6 +98,9 @@ Sample run_child(const std::function<ChildReport()>& job) {
 
 /// Times `build` after `prepare` inside the calling (child) process.
 ChildReport measure(const std::function<void()>& build, const std::function<void(ChildReport&)>& after) {
+  // Free heap pages inherited from the parent would be reused without raising the RSS: give
+  // them back first so that the structure's pages are all counted.
+  malloc_trim(0);
   const double base = double(current_rss_bytes());
   const Timer timer;
   const double u0 = user_time();
@@ -125,9 +130,10 @@ ChildReport ours(const std::vector<Point3>& pts, const std::vector<double>* w) {
         const Triangulation3Stats s = t.stats();
         r.cells = double(s.finite_cells);
         r.hidden = double(s.hidden_points);
-        const double calls = double(s.orient_calls + s.insphere_calls);
-        r.exact_fraction =
-            calls > 0 ? double(s.orient_filter_failures + s.insphere_filter_failures) / calls : 0;
+        const double calls = double(s.orient_calls + s.insphere_calls + s.power_calls);
+        r.exact_fraction = calls > 0 ? double(s.orient_filter_failures + s.insphere_filter_failures +
+                                              s.power_filter_failures) / calls
+                                     : 0;
       });
 }
 
@@ -237,8 +243,9 @@ int bench_delaunay3(int argc, char** argv) {
   };
   std::vector<Case> cases;
   cases.push_back({"uniform", random_points3(n, Distribution::uniform, 1), {}, false, !skip_cgal});
+  // Weights up to 0.3 x the squared mean spacing n^(-2/3): a few percent of the points hidden.
   cases.push_back({"weighted", random_points3(n, Distribution::uniform, 2),
-                   random_weights(n, 1e-5, 3), true, !skip_cgal});
+                   random_weights(n, 0.3 * std::pow(double(n), -2.0 / 3.0), 3), true, !skip_cgal});
   cases.push_back({"grid50", random_points3(125000, Distribution::grid, 0), {}, false, !skip_cgal});
   if (!skip_10m)
     cases.push_back({"uniform10m", {}, {}, false, !skip_cgal && cgal_10m});

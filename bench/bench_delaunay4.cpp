@@ -4,13 +4,13 @@
 /// Regular_triangulation (Epick_d<Dimension_tag<4>>) on the same points, in one program run.
 ///
 /// Cases: 10^5 and 10^6 uniform points in [0,1]^4, 10^5 weighted ones (weights uniform in
-/// [0, 0.0005)). Every run of every case is a fork()ed child, so the peak RSS that wait4()
+/// [0, 0.001)). Every run of every case is a fork()ed child, so the peak RSS that wait4()
 /// reports is that run's alone (it includes the input points, the same for both libraries).
 /// Times cover the insertion only (point generation excluded). Medians over --runs runs.
 /// CGAL on 10^6 points is slow and large: it runs only with --with-cgal-1m.
 ///
-/// Flags: --runs N (default 3), --json FILE, --skip-cgal, --with-cgal-1m, --small (10x smaller
-/// sizes, for a smoke test).
+/// Flags: --runs N (default 3), --json FILE, --skip-cgal, --with-cgal-1m, --skip-1m (no 10^6
+/// case at all), --small (10x smaller sizes, for a smoke test).
 
 // CGAL's d-dimensional kernel needs Eigen (its include path comes with tessera's Eigen users).
 #ifndef CGAL_EIGEN3_ENABLED
@@ -47,14 +47,15 @@ using K = CGAL::Epick_d<CGAL::Dimension_tag<4>>;
 
 /// What a child reports back through its pipe.
 struct ChildReport {
-  double seconds = 0;  // insertion time
+  double seconds = 0;  // insertion time (wall clock)
+  double cpu = 0;      // insertion time (user + system CPU of the child)
   double cells = 0;    // finite cells
   double hidden = 0;   // hidden points
 };
 
 struct Sample {
   bool ok = false;
-  double seconds = 0, cells = 0, hidden = 0;
+  double seconds = 0, cpu = 0, cells = 0, hidden = 0;
   double peak_bytes = 0;
 };
 
@@ -88,6 +89,7 @@ Sample run_child(const std::function<ChildReport()>& job) {
   wait4(pid, &status, 0, &ru);
   s.ok = got == ssize_t(sizeof r) && WIFEXITED(status) && WEXITSTATUS(status) == 0;
   s.seconds = r.seconds;
+  s.cpu = r.cpu;
   s.cells = r.cells;
   s.hidden = r.hidden;
   s.peak_bytes = double(ru.ru_maxrss) * 1024.0;  // Linux: kilobytes
@@ -110,26 +112,36 @@ struct Case {
 
 struct Summary {
   bool ok = false;
-  double seconds = 0, peak = 0, cells = 0, hidden = 0;
+  double seconds = 0, cpu = 0, peak = 0, cells = 0, hidden = 0;
 };
+
+/// CPU seconds (user + system) used by this process so far.
+double cpu_seconds() {
+  struct rusage ru;
+  getrusage(RUSAGE_SELF, &ru);
+  return double(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
+         1e-6 * double(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
+}
 
 Summary summarize(const std::vector<Sample>& s) {
   Summary r;
-  std::vector<double> t, m;
+  std::vector<double> t, u, m;
   for (const auto& x : s) {
     if (!x.ok) return r;
     t.push_back(x.seconds);
+    u.push_back(x.cpu);
     m.push_back(x.peak_bytes);
     r.cells = x.cells;
     r.hidden = x.hidden;
   }
   r.ok = !s.empty();
   r.seconds = median(t);
+  r.cpu = median(u);
   r.peak = median(m);
   return r;
 }
 
-constexpr double kMaxWeight = 0.0005;
+constexpr double kMaxWeight = 0.001;
 
 ChildReport ours(const Case& c, std::uint64_t seed) {
   const auto pts = random_points4(c.n, Distribution::uniform, seed);
@@ -137,10 +149,12 @@ ChildReport ours(const Case& c, std::uint64_t seed) {
   Triangulation4Options o;
   o.weighted = c.weighted;
   Triangulation4 t(o);
+  const double c0 = cpu_seconds();
   Timer timer;
   t.insert(pts, w);
   ChildReport r;
   r.seconds = timer.seconds();
+  r.cpu = cpu_seconds() - c0;
   r.cells = double(t.stats().finite_cells);
   r.hidden = double(t.stats().hidden_points);
   return r;
@@ -154,9 +168,11 @@ ChildReport cgal(const Case& c, std::uint64_t seed) {
     cp.reserve(pts.size());
     for (const auto& p : pts) cp.emplace_back(p.c.begin(), p.c.end());
     CGAL::Delaunay_triangulation<K> dt(4);
+    const double c0 = cpu_seconds();
     Timer timer;
     dt.insert(cp.begin(), cp.end());
     r.seconds = timer.seconds();
+    r.cpu = cpu_seconds() - c0;
     r.cells = double(dt.number_of_finite_full_cells());
   } else {
     using RT = CGAL::Regular_triangulation<K>;
@@ -166,9 +182,11 @@ ChildReport cgal(const Case& c, std::uint64_t seed) {
     for (std::size_t i = 0; i < pts.size(); ++i)
       cp.emplace_back(K::Point_d(pts[i].c.begin(), pts[i].c.end()), w[i]);
     RT rt(4);
+    const double c0 = cpu_seconds();
     Timer timer;
     rt.insert(cp.begin(), cp.end());
     r.seconds = timer.seconds();
+    r.cpu = cpu_seconds() - c0;
     r.cells = double(rt.number_of_finite_full_cells());
     r.hidden = double(rt.number_of_hidden_vertices());
   }
@@ -180,9 +198,15 @@ ChildReport cgal(const Case& c, std::uint64_t seed) {
 int bench_delaunay4(int argc, char** argv) {
   int runs = 3;
   std::string json;
-  bool skip_cgal = false, cgal_1m = false, small = false;
-  for (int i = 0; i < argc; ++i) {
+  bool skip_cgal = false, cgal_1m = false, small = false, skip_1m = false;
+  // argv[0] is the benchmark's name (tessera-bench passes argc - 1, argv + 1).
+  for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
+    if (a == "--help" || a == "-h") {
+      std::printf("tessera-bench delaunay4 [--runs N] [--json FILE] [--skip-cgal] [--with-cgal-1m] "
+                  "[--skip-1m] [--small]\n");
+      return 0;
+    }
     if (a == "--runs" && i + 1 < argc) {
       runs = std::max(1, std::atoi(argv[++i]));
     } else if (a == "--json" && i + 1 < argc) {
@@ -193,9 +217,11 @@ int bench_delaunay4(int argc, char** argv) {
       cgal_1m = true;
     } else if (a == "--small") {
       small = true;
+    } else if (a == "--skip-1m") {
+      skip_1m = true;
     } else {
       std::cerr << "bench_delaunay4: unknown flag " << a
-                << " (flags: --runs N --json FILE --skip-cgal --with-cgal-1m --small)\n";
+                << " (flags: --runs N --json FILE --skip-cgal --with-cgal-1m --skip-1m --small)\n";
       return 2;
     }
   }
@@ -208,12 +234,14 @@ int bench_delaunay4(int argc, char** argv) {
 
   std::printf("delaunay4: medians of %d runs, insertion time; peak RSS of a forked child per run\n",
               runs);
-  std::printf("%-14s %9s %10s %10s %7s %10s %10s %6s %10s %8s\n", "case", "n", "ours_s",
-              "cgal_s", "t_ratio", "ours_MB", "cgal_MB", "m_rat", "cells", "hidden");
+  std::printf("%-13s %8s %8s %8s %7s %8s %8s %7s %8s %8s %6s %9s %7s\n", "case", "n", "ours_s",
+              "cgal_s", "t_ratio", "ours_cpu", "cgal_cpu", "c_ratio", "ours_MB", "cgal_MB",
+              "m_rat", "cells", "hidden");
   std::string out = "{\n  \"benchmark\": \"delaunay4\",\n  \"runs\": " + std::to_string(runs) +
                     ",\n  \"cases\": [";
   bool first = true, all_ok = true;
   for (const Case& c : cases) {
+    if (skip_1m && c.n >= 1000000 / div) continue;
     std::vector<Sample> so, sc;
     for (int r = 0; r < runs; ++r) {
       const std::uint64_t seed = 1000 + std::uint64_t(r);
@@ -223,29 +251,33 @@ int bench_delaunay4(int argc, char** argv) {
     const Summary o = summarize(so), g = summarize(sc);
     all_ok = all_ok && o.ok && (!c.run_cgal || g.ok);
     const double tr = g.ok && g.seconds > 0 ? o.seconds / g.seconds : 0;
+    const double cr = g.ok && g.cpu > 0 ? o.cpu / g.cpu : 0;
     const double mr = g.ok && g.peak > 0 ? o.peak / g.peak : 0;
-    std::printf("%-14s %9zu %10.3f %10.3f %7.3f %10.1f %10.1f %6.3f %10.0f %8.0f\n", c.name.c_str(),
-                c.n, o.seconds, g.ok ? g.seconds : 0.0, tr, o.peak / 1048576.0,
-                g.ok ? g.peak / 1048576.0 : 0.0, mr, o.cells, o.hidden);
+    std::printf("%-13s %8zu %8.3f %8.3f %7.3f %8.3f %8.3f %7.3f %8.1f %8.1f %6.3f %9.0f %7.0f\n",
+                c.name.c_str(), c.n, o.seconds, g.ok ? g.seconds : 0.0, tr, o.cpu,
+                g.ok ? g.cpu : 0.0, cr, o.peak / 1048576.0, g.ok ? g.peak / 1048576.0 : 0.0, mr,
+                o.cells, o.hidden);
     if (g.ok && (g.cells != o.cells || g.hidden != o.hidden))
       std::printf("  warning: cell/hidden counts differ from CGAL (%.0f/%.0f)\n", g.cells, g.hidden);
     std::fflush(stdout);
     char buf[1024];
     std::snprintf(buf, sizeof buf,
                   "%s\n    {\"case\": \"%s\", \"n\": %zu, \"weighted\": %s, \"ok\": %s,\n"
-                  "     \"ours\": {\"seconds_median\": %.6f, \"peak_rss_bytes_median\": %.0f, "
+                  "     \"ours\": {\"seconds_median\": %.6f, \"cpu_seconds_median\": %.6f, "
+                  "\"peak_rss_bytes_median\": %.0f, "
                   "\"finite_cells\": %.0f, \"hidden_points\": %.0f},\n"
                   "     \"cgal\": %s%s",
                   first ? "" : ",", c.name.c_str(), c.n, c.weighted ? "true" : "false",
-                  (o.ok && (!c.run_cgal || g.ok)) ? "true" : "false", o.seconds, o.peak, o.cells,
+                  (o.ok && (!c.run_cgal || g.ok)) ? "true" : "false", o.seconds, o.cpu, o.peak, o.cells,
                   o.hidden, g.ok ? "{" : "null", g.ok ? "" : "");
     out += buf;
     if (g.ok) {
       std::snprintf(buf, sizeof buf,
-                    "\"seconds_median\": %.6f, \"peak_rss_bytes_median\": %.0f, "
+                    "\"seconds_median\": %.6f, \"cpu_seconds_median\": %.6f, "
+                    "\"peak_rss_bytes_median\": %.0f, "
                     "\"finite_cells\": %.0f, \"hidden_points\": %.0f},\n"
-                    "     \"time_ratio\": %.6f, \"memory_ratio\": %.6f",
-                    g.seconds, g.peak, g.cells, g.hidden, tr, mr);
+                    "     \"time_ratio\": %.6f, \"cpu_time_ratio\": %.6f, \"memory_ratio\": %.6f",
+                    g.seconds, g.cpu, g.peak, g.cells, g.hidden, tr, cr, mr);
       out += buf;
     }
     out += "}";

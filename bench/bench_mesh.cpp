@@ -4,7 +4,7 @@
 // Surface: CGAL::make_surface_mesh with Surface_mesh_default_criteria_3(angle 30, size s,
 // distance s/10) and Manifold_tag vs refine::mesh_domain(surface_only). With --volume: CGAL
 // make_mesh_3 without optimizers (facet angle 30, size s, distance s/10, radius-edge 2, cell size
-// s) vs refine::mesh_domain. Reports time, vertices, topology and min angle; medians of --runs.
+// s) vs refine::mesh_domain. Reports CPU time, vertices, topology and min angle; medians of --runs.
 // Flags: --volume, --runs N (default 3), --sizes a,b (default 0.05,0.02),
 // --surfaces a,b (default sphere,torus,tangle,genus2), --json FILE.
 #include <CGAL/Complex_2_in_triangulation_3.h>
@@ -19,7 +19,7 @@
 #include <CGAL/make_surface_mesh.h>
 
 #include <algorithm>
-#include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <fstream>
 #include <map>
@@ -34,7 +34,13 @@
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
+// CPU time of the process: both meshers are single-threaded, and CPU time is far less
+// sensitive than wall time to other jobs on a shared machine.
+double cpu_seconds() {
+  timespec ts;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+}
 
 struct Run {
   double seconds = 0;
@@ -84,14 +90,14 @@ tessera::TriangleSurface to_surface(const FacetRange& facets) {
 
 Run cgal_surface(const tessera::oracles::CatalogSurface& cs, double size) {
   Run r;
-  const auto t0 = Clock::now();
+  const double t0 = cpu_seconds();
   SmTr tr;
   SmC2t3 c2t3(tr);
   const double R = cs.bounding_radius;
   CGAL::Implicit_surface_3<SmGT, SmFunction> surface(SmFunction{&cs.f}, SmGT::Sphere_3(CGAL::ORIGIN, R * R), 1e-6);
   CGAL::Surface_mesh_default_criteria_3<SmTr> criteria(30.0, size, size / 10);
   CGAL::make_surface_mesh(c2t3, surface, criteria, CGAL::Manifold_tag());
-  r.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  r.seconds = cpu_seconds() - t0;
   std::vector<SmTr::Facet> facets(c2t3.facets_begin(), c2t3.facets_end());
   const auto s = to_surface<SmTr>(facets);
   r.stats = tessera::refine::surface_topology(s);
@@ -110,7 +116,7 @@ using MCriteria = CGAL::Mesh_criteria_3<MTr>;
 Run cgal_volume(const tessera::oracles::CatalogSurface& cs, double size) {
   namespace params = CGAL::parameters;
   Run r;
-  const auto t0 = Clock::now();
+  const double t0 = cpu_seconds();
   const tessera::oracles::ScalarFunction* f = &cs.f;
   auto fn = [f](const K::Point_3& p) { return K::FT((*f)(tessera::Point3{p.x(), p.y(), p.z()})); };
   const double R = cs.bounding_radius;
@@ -120,7 +126,7 @@ Run cgal_volume(const tessera::oracles::CatalogSurface& cs, double size) {
                      params::facet_distance = size / 10, params::cell_radius_edge_ratio = 2,
                      params::cell_size = size);
   MC3t3 c3t3 = CGAL::make_mesh_3<MC3t3>(domain, criteria, params::no_perturb(), params::no_exude());
-  r.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  r.seconds = cpu_seconds() - t0;
   std::vector<MTr::Facet> facets(c3t3.facets_in_complex_begin(), c3t3.facets_in_complex_end());
   const auto s = to_surface<MTr>(facets);
   r.stats = tessera::refine::surface_topology(s);
@@ -143,14 +149,15 @@ Run ours(const tessera::oracles::CatalogSurface& cs, double size, bool volume) {
   opt.cell.radius_edge_ratio = 2;
   opt.cell.size = size;
   opt.surface_only = !volume;
-  const auto t0 = Clock::now();
+  opt.measure = false;  // measured below, outside the timed region (as for CGAL)
+  const double t0 = cpu_seconds();
   // The oracle's construction (bounding-sphere check) and initial points are part of the run,
   // as CGAL's domain construction and initial points are part of its.
   const auto oracle = tessera::oracles::ImplicitOracle::from_catalog(cs.name, io);
   const auto res = tessera::refine::mesh_domain(oracle, opt);
-  r.seconds = std::chrono::duration<double>(Clock::now() - t0).count() - res.seconds_extract;
-  r.stats = res.surface_stats;
-  r.vertices = volume ? res.volume.vertices.size() : res.surface_stats.vertices;
+  r.seconds = cpu_seconds() - t0;
+  r.stats = tessera::refine::surface_topology(res.surface);
+  r.vertices = volume ? res.volume.vertices.size() : r.stats.vertices;
   r.cells = res.volume.tets.size();
   return r;
 }

@@ -5,25 +5,25 @@
 //
 // Flags: --calls N (default 1e7 per predicate and method), --repeat R (default 3; the median is
 // reported), --degenerate-calls M (default 1e5), --json FILE.
-#include "tessera/kernel/predicate_stats.h"
-#include "tessera/kernel/predicates.h"
-
 #include <CGAL/Epick_d.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <nlohmann/json.hpp>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <fstream>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "tessera/kernel/predicate_stats.h"
+#include "tessera/kernel/predicates.h"
 
 namespace {
 
@@ -39,7 +39,7 @@ using K4 = CGAL::Epick_d<CGAL::Dimension_tag<4>>;
 
 constexpr std::size_t kPool = 1 << 16;  // points per pool (fits in L2)
 constexpr std::size_t kMask = kPool - 1;
-constexpr std::size_t kStride = 7;      // call i reads points (7i + k) & mask, k = 0..5
+constexpr std::size_t kStride = 7;  // call i reads points (7i + k) & mask, k = 0..5
 
 // ---- naive double determinants (no filter, no exactness): the speed floor -----------------------
 
@@ -87,23 +87,31 @@ inline int naive_sphere4(const Point4* const* p, const Point4& f, const double* 
   return (det > 0) - (det < 0);
 }
 
-// ---- timing --------------------------------------------------------------------------------------
+// ---- timing ----
 
 struct Timing {
   double ns = 0;
   long long checksum = 0;
 };
 
+/// CPU time of the calling thread in ns: the machine may be shared, wall time would count the
+/// time this process spends descheduled.
+double thread_cpu_ns() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return double(t.tv_sec) * 1e9 + double(t.tv_nsec);
+}
+
 template <class F>
 Timing time_loop(std::size_t calls, int repeat, F&& body) {
   std::vector<double> t;
   long long acc = 0;
   for (int r = 0; r < repeat; ++r) {
-    const auto t0 = std::chrono::steady_clock::now();
+    const double t0 = thread_cpu_ns();
     long long s = 0;
     for (std::size_t i = 0; i < calls; ++i) s += body((i * kStride) & kMask);
-    const auto t1 = std::chrono::steady_clock::now();
-    t.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count() / double(calls));
+    const double t1 = thread_cpu_ns();
+    t.push_back((t1 - t0) / double(calls));
     acc = s;
   }
   std::sort(t.begin(), t.end());
@@ -119,7 +127,7 @@ struct Row {
   double exact_random = 0;         // exact evaluations / calls on random input
   double fallback_degenerate = 0;  // on near-degenerate input
   std::string degenerate_kind;
-  long long mismatches = 0;        // ours vs CGAL sign disagreements on the random input
+  long long mismatches = 0;  // ours vs CGAL sign disagreements on the random input
 };
 
 double rate(tk::PredicateId id, double what(const tk::PredicateCounters&)) {
@@ -150,7 +158,9 @@ int bench_predicates(int argc, char** argv) {
     else if (a == "--json")
       json_path = next();
     else if (a == "--help" || a == "-h") {
-      std::printf("tessera-bench predicates [--calls N] [--repeat R] [--degenerate-calls M] [--json FILE]\n");
+      std::printf(
+          "tessera-bench predicates [--calls N] [--repeat R] [--degenerate-calls M] [--json "
+          "FILE]\n");
       return 0;
     } else {
       std::fprintf(stderr, "tessera-bench predicates: unknown flag '%s'\n", a.c_str());
@@ -158,7 +168,7 @@ int bench_predicates(int argc, char** argv) {
     }
   }
 
-  // ---- input: random points in [-1, 1]^d, weights in [0, 0.01) -----------------------------------
+  // ---- input: random points in [-1, 1]^d, weights in [0, 0.01) ----
   std::mt19937_64 rng(20261214);
   std::uniform_real_distribution<double> u(-1, 1), uw(0, 0.01);
   const std::size_t n = kPool + 8;
@@ -225,20 +235,27 @@ int bench_predicates(int argc, char** argv) {
     r.name = "orient3d";
     r.cgal_name = "Epick Orientation_3";
     const Point3* P = p3.data();
-    r.naive = time_loop(calls, repeat, [&](std::size_t j) { return naive_orient3d(P[j], P[j + 1], P[j + 2], P[j + 3]); });
+    r.naive = time_loop(calls, repeat, [&](std::size_t j) {
+      return naive_orient3d(P[j], P[j + 1], P[j + 2], P[j + 3]);
+    });
     tk::reset_predicate_stats();
-    r.ours = time_loop(calls, repeat, [&](std::size_t j) { return int(tk::orient3d(P[j], P[j + 1], P[j + 2], P[j + 3])); });
+    r.ours = time_loop(calls, repeat, [&](std::size_t j) {
+      return int(tk::orient3d(P[j], P[j + 1], P[j + 2], P[j + 3]));
+    });
     r.fallback_random = rate(tk::PredicateId::orient3d, ff_of);
     r.exact_random = rate(tk::PredicateId::orient3d, ex_of);
     const K3::Point_3* C = c3.data();
-    r.cgal = time_loop(calls, repeat, [&](std::size_t j) { return int(cg_orient3(C[j], C[j + 1], C[j + 2], C[j + 3])); });
+    r.cgal = time_loop(calls, repeat, [&](std::size_t j) {
+      return int(cg_orient3(C[j], C[j + 1], C[j + 2], C[j + 3]));
+    });
     const Point3* G = g3.data();
     r.degenerate_kind = "integer grid {0..4}^3";
     r.fallback_degenerate = degenerate_rate(tk::PredicateId::orient3d, [&](std::size_t j) {
       return int(tk::orient3d(G[j], G[j + 1], G[j + 2], G[j + 3]));
     });
     for (std::size_t j = 0; j < kPool; ++j)
-      r.mismatches += int(tk::orient3d(P[j], P[j + 1], P[j + 2], P[j + 3])) != int(cg_orient3(C[j], C[j + 1], C[j + 2], C[j + 3]));
+      r.mismatches += int(tk::orient3d(P[j], P[j + 1], P[j + 2], P[j + 3])) !=
+                      int(cg_orient3(C[j], C[j + 1], C[j + 2], C[j + 3]));
     rows.push_back(r);
   }
   // insphere
@@ -247,13 +264,19 @@ int bench_predicates(int argc, char** argv) {
     r.name = "insphere";
     r.cgal_name = "Epick Side_of_oriented_sphere_3";
     const Point3* P = p3.data();
-    r.naive = time_loop(calls, repeat, [&](std::size_t j) { return naive_sphere3(P[j], P[j + 1], P[j + 2], P[j + 3], P[j + 4], nullptr); });
+    r.naive = time_loop(calls, repeat, [&](std::size_t j) {
+      return naive_sphere3(P[j], P[j + 1], P[j + 2], P[j + 3], P[j + 4], nullptr);
+    });
     tk::reset_predicate_stats();
-    r.ours = time_loop(calls, repeat, [&](std::size_t j) { return int(tk::insphere(P[j], P[j + 1], P[j + 2], P[j + 3], P[j + 4])); });
+    r.ours = time_loop(calls, repeat, [&](std::size_t j) {
+      return int(tk::insphere(P[j], P[j + 1], P[j + 2], P[j + 3], P[j + 4]));
+    });
     r.fallback_random = rate(tk::PredicateId::insphere, ff_of);
     r.exact_random = rate(tk::PredicateId::insphere, ex_of);
     const K3::Point_3* C = c3.data();
-    r.cgal = time_loop(calls, repeat, [&](std::size_t j) { return int(cg_sphere3(C[j], C[j + 1], C[j + 2], C[j + 3], C[j + 4])); });
+    r.cgal = time_loop(calls, repeat, [&](std::size_t j) {
+      return int(cg_sphere3(C[j], C[j + 1], C[j + 2], C[j + 3], C[j + 4]));
+    });
     const Point3* S = s3.data();
     r.degenerate_kind = "points rounded onto the unit sphere";
     r.fallback_degenerate = degenerate_rate(tk::PredicateId::insphere, [&](std::size_t j) {
@@ -275,15 +298,20 @@ int bench_predicates(int argc, char** argv) {
       return naive_sphere3(W[j].p, W[j + 1].p, W[j + 2].p, W[j + 3].p, W[j + 4].p, w);
     });
     tk::reset_predicate_stats();
-    r.ours = time_loop(calls, repeat, [&](std::size_t j) { return int(tk::power_test3(W[j], W[j + 1], W[j + 2], W[j + 3], W[j + 4])); });
+    r.ours = time_loop(calls, repeat, [&](std::size_t j) {
+      return int(tk::power_test3(W[j], W[j + 1], W[j + 2], W[j + 3], W[j + 4]));
+    });
     r.fallback_random = rate(tk::PredicateId::power_test3, ff_of);
     r.exact_random = rate(tk::PredicateId::power_test3, ex_of);
     const K3::Weighted_point_3* C = cw3.data();
-    r.cgal = time_loop(calls, repeat, [&](std::size_t j) { return int(cg_power3(C[j], C[j + 1], C[j + 2], C[j + 3], C[j + 4])); });
+    r.cgal = time_loop(calls, repeat, [&](std::size_t j) {
+      return int(cg_power3(C[j], C[j + 1], C[j + 2], C[j + 3], C[j + 4]));
+    });
     const Point3* S = s3.data();
     r.degenerate_kind = "points rounded onto the unit sphere, equal weights";
     r.fallback_degenerate = degenerate_rate(tk::PredicateId::power_test3, [&](std::size_t j) {
-      return int(tk::power_test3({S[j], 0.25}, {S[j + 1], 0.25}, {S[j + 2], 0.25}, {S[j + 3], 0.25}, {S[j + 4], 0.25}));
+      return int(tk::power_test3({S[j], 0.25}, {S[j + 1], 0.25}, {S[j + 2], 0.25}, {S[j + 3], 0.25},
+                                 {S[j + 4], 0.25}));
     });
     for (std::size_t j = 0; j < kPool; ++j)
       r.mismatches += int(tk::power_test3(W[j], W[j + 1], W[j + 2], W[j + 3], W[j + 4])) !=
@@ -296,20 +324,26 @@ int bench_predicates(int argc, char** argv) {
     r.name = "orient4d";
     r.cgal_name = "Epick_d<4> Orientation_d";
     const Point4* P = p4.data();
-    r.naive = time_loop(calls, repeat, [&](std::size_t j) { return naive_orient4d(P[j], P[j + 1], P[j + 2], P[j + 3], P[j + 4]); });
+    r.naive = time_loop(calls, repeat, [&](std::size_t j) {
+      return naive_orient4d(P[j], P[j + 1], P[j + 2], P[j + 3], P[j + 4]);
+    });
     tk::reset_predicate_stats();
-    r.ours = time_loop(calls, repeat, [&](std::size_t j) { return int(tk::orient4d(P[j], P[j + 1], P[j + 2], P[j + 3], P[j + 4])); });
+    r.ours = time_loop(calls, repeat, [&](std::size_t j) {
+      return int(tk::orient4d(P[j], P[j + 1], P[j + 2], P[j + 3], P[j + 4]));
+    });
     r.fallback_random = rate(tk::PredicateId::orient4d, ff_of);
     r.exact_random = rate(tk::PredicateId::orient4d, ex_of);
     const K4::Point_d* C = c4.data();
-    r.cgal = time_loop(calls, repeat, [&](std::size_t j) { return int(cg_orient4(C + j, C + j + 5)); });
+    r.cgal =
+        time_loop(calls, repeat, [&](std::size_t j) { return int(cg_orient4(C + j, C + j + 5)); });
     const Point4* G = g4.data();
     r.degenerate_kind = "integer grid {0..4}^4";
     r.fallback_degenerate = degenerate_rate(tk::PredicateId::orient4d, [&](std::size_t j) {
       return int(tk::orient4d(G[j], G[j + 1], G[j + 2], G[j + 3], G[j + 4]));
     });
     for (std::size_t j = 0; j < kPool; ++j)
-      r.mismatches += int(tk::orient4d(P[j], P[j + 1], P[j + 2], P[j + 3], P[j + 4])) != int(cg_orient4(C + j, C + j + 5));
+      r.mismatches += int(tk::orient4d(P[j], P[j + 1], P[j + 2], P[j + 3], P[j + 4])) !=
+                      int(cg_orient4(C + j, C + j + 5));
     rows.push_back(r);
   }
   // insphere4
@@ -329,7 +363,8 @@ int bench_predicates(int argc, char** argv) {
     r.fallback_random = rate(tk::PredicateId::insphere4, ff_of);
     r.exact_random = rate(tk::PredicateId::insphere4, ex_of);
     const K4::Point_d* C = c4.data();
-    r.cgal = time_loop(calls, repeat, [&](std::size_t j) { return int(cg_sphere4(C + j, C + j + 5, C[j + 5])); });
+    r.cgal = time_loop(calls, repeat,
+                       [&](std::size_t j) { return int(cg_sphere4(C + j, C + j + 5, C[j + 5])); });
     const Point4* S = s4.data();
     r.degenerate_kind = "points rounded onto the unit 3-sphere";
     r.fallback_degenerate = degenerate_rate(tk::PredicateId::insphere4, [&](std::size_t j) {
@@ -358,20 +393,24 @@ int bench_predicates(int argc, char** argv) {
     r.fallback_random = rate(tk::PredicateId::power_test4, ff_of);
     r.exact_random = rate(tk::PredicateId::power_test4, ex_of);
     const K4::Weighted_point_d* C = cw4.data();
-    r.cgal = time_loop(calls, repeat, [&](std::size_t j) { return int(cg_power4(C + j, C + j + 5, C[j + 5])); });
+    r.cgal = time_loop(calls, repeat,
+                       [&](std::size_t j) { return int(cg_power4(C + j, C + j + 5, C[j + 5])); });
     const Point4* S = s4.data();
     r.degenerate_kind = "points rounded onto the unit 3-sphere, equal weights";
     r.fallback_degenerate = degenerate_rate(tk::PredicateId::power_test4, [&](std::size_t j) {
-      return int(tk::power_test4({S[j], 0.5}, {S[j + 1], 0.5}, {S[j + 2], 0.5}, {S[j + 3], 0.5}, {S[j + 4], 0.5}, {S[j + 5], 0.5}));
+      return int(tk::power_test4({S[j], 0.5}, {S[j + 1], 0.5}, {S[j + 2], 0.5}, {S[j + 3], 0.5},
+                                 {S[j + 4], 0.5}, {S[j + 5], 0.5}));
     });
     for (std::size_t j = 0; j < kPool; ++j)
-      r.mismatches += int(tk::power_test4(W[j], W[j + 1], W[j + 2], W[j + 3], W[j + 4], W[j + 5])) !=
-                      int(cg_power4(C + j, C + j + 5, C[j + 5]));
+      r.mismatches += int(tk::power_test4(W[j], W[j + 1], W[j + 2], W[j + 3], W[j + 4],
+                                          W[j + 5])) != int(cg_power4(C + j, C + j + 5, C[j + 5]));
     rows.push_back(r);
   }
 
-  // ---- report --------------------------------------------------------------------------------------
-  std::printf("predicates: %zu random calls per predicate and method, median of %d runs (ns/call)\n", calls, repeat);
+  // ---- report ----
+  std::printf("predicates: %zu random calls per predicate and method, median of %d runs "
+              "(thread CPU ns/call)\n",
+              calls, repeat);
   std::printf("%-12s %8s %8s %8s %10s %10s %12s %12s %9s\n", "predicate", "naive", "ours", "cgal",
               "ours/naive", "ours/cgal", "fallback_rnd", "fallback_deg", "mismatch");
   nlohmann::json j;
@@ -380,9 +419,9 @@ int bench_predicates(int argc, char** argv) {
   j["repeat"] = repeat;
   j["degenerate_calls"] = degenerate_calls;
   for (const Row& r : rows) {
-    std::printf("%-12s %8.2f %8.2f %8.2f %10.3f %10.3f %12.2e %12.2e %9lld\n", r.name.c_str(), r.naive.ns,
-                r.ours.ns, r.cgal.ns, r.ours.ns / r.naive.ns, r.ours.ns / r.cgal.ns, r.fallback_random,
-                r.fallback_degenerate, r.mismatches);
+    std::printf("%-12s %8.2f %8.2f %8.2f %10.3f %10.3f %12.2e %12.2e %9lld\n", r.name.c_str(),
+                r.naive.ns, r.ours.ns, r.cgal.ns, r.ours.ns / r.naive.ns, r.ours.ns / r.cgal.ns,
+                r.fallback_random, r.fallback_degenerate, r.mismatches);
     nlohmann::json e;
     e["naive_ns"] = r.naive.ns;
     e["ours_ns"] = r.ours.ns;

@@ -26,7 +26,7 @@ if(TESSERA_WITH_CGAL AND CGAL_FOUND)
   foreach(src ${ref_tests})
     get_filename_component(stem ${src} NAME_WE)
     string(REGEX REPLACE "^test_" "" unit ${stem})
-    tessera_add_test(reference_${unit} SOURCES ${src} LIBS tessera CGAL::CGAL LABELS "reference" TIMEOUT 1200)
+    tessera_add_test(reference_${unit} SOURCES ${src} LIBS tessera CGAL::CGAL CGAL::Eigen3_support LABELS "reference" TIMEOUT 1200)
   endforeach()
 endif()
 

@@ -48,10 +48,20 @@ struct Grid {
   int bits;
 };
 
+/// Bits per axis: about 2^(3D) grid cells per point, far fewer bits than 63 / D for
+/// ordinary n, which makes the keys cheaper and the radix sort shorter. Points sharing a grid
+/// cell keep an arbitrary order, which does not matter for locality.
+template <int D>
+int bits_for(std::size_t n) {
+  int lg = 0;
+  while (lg < 63 && (std::uint64_t(1) << lg) < n) ++lg;
+  return std::clamp((lg + D - 1) / D + 3, 4, 63 / D);
+}
+
 template <int D>
 Grid<D> make_grid(const double* coords, std::size_t n) {
   Grid<D> g{};
-  g.bits = 63 / D;
+  g.bits = bits_for<D>(n);
   double lo[D], hi[D];
   for (int k = 0; k < D; ++k) {
     lo[k] = INFINITY;
@@ -89,13 +99,37 @@ std::uint64_t key_of(const Grid<D>& g, const double* p) {
   return hilbert_key<D>(q, g.bits);
 }
 
-template <int D>
-void hilbert_sort_range(const Grid<D>& g, const double* coords, Index* begin, Index* end,
-                        std::vector<std::pair<std::uint64_t, Index>>& scratch) {
+/// LSD radix sort of (key, index) pairs on the low `key_bits` bits of the key (11-bit digits);
+/// stable, so equal keys keep their (shuffled) order.
+void radix_sort(std::vector<std::pair<std::uint64_t, Index>>& a,
+                std::vector<std::pair<std::uint64_t, Index>>& tmp, int key_bits) {
+  constexpr int DIGIT = 11;
+  constexpr std::size_t BUCKETS = std::size_t(1) << DIGIT;
+  tmp.resize(a.size());
+  std::vector<std::size_t> count(BUCKETS);
+  for (int shift = 0; shift < key_bits; shift += DIGIT) {
+    std::fill(count.begin(), count.end(), 0);
+    for (const auto& x : a) ++count[(x.first >> shift) & (BUCKETS - 1)];
+    std::size_t sum = 0;
+    for (auto& c : count) {
+      const std::size_t t = c;
+      c = sum;
+      sum += t;
+    }
+    for (const auto& x : a) tmp[count[(x.first >> shift) & (BUCKETS - 1)]++] = x;
+    a.swap(tmp);
+  }
+}
+
+/// Sorts the indices [begin, end) by their precomputed Hilbert keys.
+void hilbert_sort_range(const std::vector<std::uint64_t>& keys, int key_bits, Index* begin,
+                        Index* end, std::vector<std::pair<std::uint64_t, Index>>& scratch,
+                        std::vector<std::pair<std::uint64_t, Index>>& tmp) {
   const std::size_t m = std::size_t(end - begin);
   scratch.resize(m);
-  for (std::size_t i = 0; i < m; ++i) scratch[i] = {key_of<D>(g, coords + std::size_t(D) * begin[i]), begin[i]};
-  std::sort(scratch.begin(), scratch.end());
+  for (std::size_t i = 0; i < m; ++i) scratch[i] = {keys[begin[i]], begin[i]};
+  if (m < 4096) std::sort(scratch.begin(), scratch.end());
+  else radix_sort(scratch, tmp, key_bits);
   for (std::size_t i = 0; i < m; ++i) begin[i] = scratch[i].second;
 }
 
@@ -107,9 +141,14 @@ std::vector<Index> spatial_sort(const double* coords, std::size_t n, const Spati
   std::iota(order.begin(), order.end(), Index(0));
   if (n < 2) return order;
   const Grid<D> g = make_grid<D>(coords, n);
-  std::vector<std::pair<std::uint64_t, Index>> scratch;
+  // Keys in input order (sequential reads of the coordinates); the rounds then gather 8-byte
+  // keys instead of D doubles at shuffled positions.
+  std::vector<std::uint64_t> keys(n);
+  for (std::size_t i = 0; i < n; ++i) keys[i] = key_of<D>(g, coords + std::size_t(D) * i);
+  const int key_bits = D * g.bits;
+  std::vector<std::pair<std::uint64_t, Index>> scratch, tmp;
   if (!options.brio) {
-    hilbert_sort_range<D>(g, coords, order.data(), order.data() + n, scratch);
+    hilbert_sort_range(keys, key_bits, order.data(), order.data() + n, scratch, tmp);
     return order;
   }
   std::mt19937_64 rng(options.seed);
@@ -120,7 +159,7 @@ std::vector<Index> spatial_sort(const double* coords, std::size_t n, const Spati
   while (end > 0) {
     std::size_t begin = end > options.min_round ? std::size_t(double(end) * ratio) : 0;
     if (begin >= end) begin = 0;
-    hilbert_sort_range<D>(g, coords, order.data() + begin, order.data() + end, scratch);
+    hilbert_sort_range(keys, key_bits, order.data() + begin, order.data() + end, scratch, tmp);
     end = begin;
   }
   return order;

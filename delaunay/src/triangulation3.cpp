@@ -68,7 +68,27 @@ Sign Triangulation3::orient_(const Point3& a, const Point3& b, const Point3& c,
   const Sign s = detail::orient3d_filter(a, b, c, d);
   if (s != Sign::ZERO) return s;
   ++counters_.orient_filter_failures;
-  return kp::orient3d(a, b, c, d);
+  bool small = false;
+  const Sign x = detail::orient3d_small_integer(a, b, c, d, small);
+  return small ? x : kp::orient3d(a, b, c, d);
+}
+
+Sign Triangulation3::insphere_(const Point3& a, const Point3& b, const Point3& c, const Point3& d,
+                               const Point3& e) const {
+  ++counters_.insphere_calls;
+  const Sign s = detail::insphere_filter(a, b, c, d, e);
+  if (s != Sign::ZERO) return s;
+  ++counters_.insphere_filter_failures;
+  bool small = false;
+  const Sign x = detail::insphere_small_integer(a, b, c, d, e, small);
+  if (!small) return kp::insphere_perturbed(a, b, c, d, e);
+  if (x != Sign::ZERO) return x;
+  ++counters_.insphere_perturbed;
+  const Sign y = detail::insphere_perturbation(
+      a, b, c, d, e, [this](const Point3& p, const Point3& q, const Point3& r, const Point3& t) {
+        return orient_(p, q, r, t);
+      });
+  return y != Sign::ZERO ? y : kp::insphere_perturbed(a, b, c, d, e);
 }
 
 // ---- conflict test (anatomy.h, "Conflict") ---------------------------------------------------
@@ -84,16 +104,12 @@ bool Triangulation3::in_conflict_(Index c, Index v) const {
     const Point3& b = points_[cv[1]];
     const Point3& cc = points_[cv[2]];
     const Point3& d = points_[cv[3]];
-    if (!is_regular()) {
-      ++counters_.insphere_calls;
-      Sign s = detail::insphere_filter(a, b, cc, d, p);
-      if (s == Sign::ZERO) {
-        ++counters_.insphere_filter_failures;
-        s = kp::insphere_perturbed(a, b, cc, d, p);
-      }
-      return s == Sign::POSITIVE;
-    }
+    if (!is_regular()) return insphere_(a, b, cc, d, p) == Sign::POSITIVE;
     ++counters_.power_calls;
+    const Sign f = detail::power_filter(a, weights_[cv[0]], b, weights_[cv[1]], cc, weights_[cv[2]],
+                                        d, weights_[cv[3]], p, weights_[v]);
+    if (f != Sign::ZERO) return f == Sign::POSITIVE;
+    ++counters_.power_filter_failures;
     return kp::power_test3_perturbed({a, weights_[cv[0]]}, {b, weights_[cv[1]]},
                                       {cc, weights_[cv[2]]}, {d, weights_[cv[3]]},
                                       {p, weights_[v]}) == Sign::POSITIVE;
@@ -124,6 +140,13 @@ void Triangulation3::find_conflicts_(Index seed, Index v) {
   // conflict_cells_ doubles as the work queue (cells are appended as they are found).
   for (std::size_t i = 0; i < conflict_cells_.size(); ++i) {
     const Index c = conflict_cells_[i];
+    // The loop is bound by cache misses on the neighbours' vertex and mark slots: ask for all
+    // four at once before testing any.
+    for (int k = 0; k < 4; ++k) {
+      const Index n = cell_neighbor_[4 * c + Index(k)] >> 2;
+      __builtin_prefetch(&cell_vertex_[4 * n]);
+      __builtin_prefetch(&cell_mark_[n]);
+    }
     for (int k = 0; k < 4; ++k) {
       const Index f = 4 * c + Index(k);
       const Index n = cell_neighbor_[f] >> 2;
@@ -165,61 +188,10 @@ void Triangulation3::star_conflict_region_(Index v) {
   const std::size_t nd = conflict_cells_.size();
   const std::size_t nf = boundary_facets_.size();
 
-  // (1) Regular: vertices of the region that are not on its boundary disappear (hidden).
-  newly_hidden_.clear();
-  if (is_regular()) {
-    std::vector<Index>& in = orphan_hidden_;  // borrowed as scratch, cleared below
-    in.clear();
-    for (const Index c : conflict_cells_)
-      for (int k = 0; k < 4; ++k) in.push_back(cell_vertex_[4 * c + Index(k)]);
-    std::sort(in.begin(), in.end());
-    in.erase(std::unique(in.begin(), in.end()), in.end());
-    std::vector<Index> on;
-    on.reserve(3 * nf);
-    for (const Index f : boundary_facets_) {
-      const Index c = f >> 2;
-      const int k = int(f & 3u);
-      for (int i = 0; i < 3; ++i) on.push_back(cell_vertex_[4 * c + Index(FACET_VERTEX[k][i])]);
-    }
-    std::sort(on.begin(), on.end());
-    on.erase(std::unique(on.begin(), on.end()), on.end());
-    for (const Index u : in)
-      if (u != v && u != INFINITE_VERTEX && !std::binary_search(on.begin(), on.end(), u))
-        newly_hidden_.push_back(u);
-    in.clear();
-    // (2) hidden points of destroyed cells become orphans, re-attached after the star.
-    for (const Index c : conflict_cells_)
-      if (cell_mark_[c] & MARK_HIDDEN) detach_hidden_(c);
-  }
-
-  // (3) The destroyed cells are still intact here.
-  if (observer_ != nullptr) observer_->cells_destroyed(conflict_cells_);
-
-  // (4) Copy the boundary into scratch: the new cell of boundary facet 4c+k is c with v_k := v
-  // (same local numbering, hence positive: v is on v_k's side of facet k).
+  // (1) Copy the boundary into scratch: the new cell of boundary facet 4c+k is c with v_k := v
+  // (same local numbering, hence positive: v is on v_k's side of facet k). Boundary vertices get
+  // small local ids (vertex_tag_, NONE between operations) used to link the new cells in (5).
   new_cells_.resize(nf);
-  for (std::size_t i = 0; i < nf; ++i) {
-    const Index f = boundary_facets_[i];
-    const Index c = f >> 2;
-    const int k = int(f & 3u);
-    NewCell& nc = new_cells_[i];
-    for (int j = 0; j < 4; ++j) nc.v[j] = cell_vertex_[4 * c + Index(j)];
-    nc.v[k] = v;
-    nc.outside = cell_neighbor_[f];
-    nc.k = k;
-    cell_mark_[nc.outside >> 2] &= std::uint8_t(~MARK_TESTED);
-  }
-  for (const Index c : conflict_cells_) cell_mark_[c] = 0;
-
-  // (5) Allocate (reusing the destroyed ids first) and write the new cells.
-  created_cells_.resize(nf);
-  for (std::size_t i = 0; i < nf; ++i) created_cells_[i] = i < nd ? conflict_cells_[i] : new_cell_();
-  for (std::size_t i = nf; i < nd; ++i) free_cell_(conflict_cells_[i]);
-
-  // (6) Link the new cells among themselves. Facet j != k of a new cell contains v and rests on
-  // the boundary edge formed by its two other vertices; each boundary edge is shared by exactly
-  // two new cells. Boundary vertices get small local ids (vertex_tag_, NONE between operations)
-  // and an edge is found in an nb x nb table; huge cavities fall back to a hash table.
   tagged_.clear();
   Index inf_tag = NONE;
   auto tag_of = [&](Index u) -> Index {
@@ -231,12 +203,52 @@ void Triangulation3::star_conflict_region_(Index v) {
     return t;
   };
   for (std::size_t i = 0; i < nf; ++i) {
+    const Index f = boundary_facets_[i];
+    const Index c = f >> 2;
+    const int k = int(f & 3u);
     NewCell& nc = new_cells_[i];
-    for (int j = 0; j < 4; ++j) nc.local[j] = j == nc.k ? NONE : tag_of(nc.v[j]);
+    for (int j = 0; j < 4; ++j) {
+      nc.v[j] = cell_vertex_[4 * c + Index(j)];
+      nc.local[j] = j == k ? NONE : tag_of(nc.v[j]);
+    }
+    nc.v[k] = v;
+    nc.outside = cell_neighbor_[f];
+    nc.k = k;
+    cell_mark_[nc.outside >> 2] &= std::uint8_t(~MARK_TESTED);
   }
   const std::size_t nb = tagged_.size();
+
+  // (2) Regular: vertices of the region that are not on its boundary (untagged) disappear:
+  // they become hidden. Hidden points of destroyed cells are re-attached after the star.
+  newly_hidden_.clear();
+  if (is_regular()) {
+    constexpr Index SEEN = NONE - 1;
+    for (const Index c : conflict_cells_)
+      for (int k = 0; k < 4; ++k) {
+        const Index u = cell_vertex_[4 * c + Index(k)];
+        if (u == v || u == INFINITE_VERTEX || vertex_tag_[u] != NONE) continue;
+        vertex_tag_[u] = SEEN;
+        newly_hidden_.push_back(u);
+      }
+    for (const Index u : newly_hidden_) vertex_tag_[u] = NONE;
+    for (const Index c : conflict_cells_)
+      if (cell_mark_[c] & MARK_HIDDEN) detach_hidden_(c);
+  }
   for (const Index u : tagged_)
     if (u != INFINITE_VERTEX) vertex_tag_[u] = NONE;
+
+  // (3) The destroyed cells are still intact here.
+  if (observer_ != nullptr) observer_->cells_destroyed(conflict_cells_);
+  for (const Index c : conflict_cells_) cell_mark_[c] = 0;
+
+  // (4) Allocate (reusing the destroyed ids first) and write the new cells.
+  created_cells_.resize(nf);
+  for (std::size_t i = 0; i < nf; ++i) created_cells_[i] = i < nd ? conflict_cells_[i] : new_cell_();
+  for (std::size_t i = nf; i < nd; ++i) free_cell_(conflict_cells_[i]);
+
+  // (5) Link the new cells among themselves. Facet j != k of a new cell contains v and rests on
+  // the boundary edge formed by its two other vertices; each boundary edge is shared by exactly
+  // two new cells, found in an nb x nb table of local ids (a hash table for huge cavities).
   const bool small = nb <= 96;
   std::size_t mask = 0;
   if (small) {
@@ -303,7 +315,7 @@ void Triangulation3::star_conflict_region_(Index v) {
   if (nf > 0) last_cell_ = created_cells_[0];
   if (lazy_vertex_cells_) vertex_cell_[v] = last_cell_;
 
-  // (7) Regular: hide the vertices that vanished, re-attach the orphaned hidden points.
+  // (6) Regular: hide the vertices that vanished, re-attach the orphaned hidden points.
   if (is_regular()) {
     for (const Index u : newly_hidden_) {
       vertex_state_[u] = VertexState::hidden;

@@ -9,16 +9,20 @@
 /// Bounds: Shewchuk, "Adaptive precision floating-point arithmetic and fast robust geometric
 /// predicates" (DCG 18, 1997), stage A of orient3d and insphere: with translated differences
 /// computed in double, |det_computed - det_exact| <= (7 + 56 eps) eps * permanent (orient3d) and
-/// <= (16 + 224 eps) eps * permanent (insphere), eps = 2^-53, permanent computed in double. We use
-/// 8 eps and 17 eps, which also absorbs underflow: the answer is accepted only when the bound
-/// exceeds 2^-700 and every difference is below 2^100 in magnitude, so each of the (at most 60)
-/// products that may underflow contributes at most 2^-1075 * (2^100)^3 = 2^-775, far below
-/// eps * 2^-700. Overflow gives inf/NaN and the comparisons fail, so it falls through too.
+/// <= (16 + 224 eps) eps * permanent (insphere), eps = 2^-53. orient3d uses a semi-static bound
+/// on the permanent (X, Y, Z = the largest |difference| per axis; permanent <= 6 XYZ, hence
+/// 50 eps XYZ); insphere keeps the permanent itself (17 eps: nearly cospherical inputs need the
+/// tighter bound), the power test too (24 eps, see power_filter). Underflow: an answer is
+/// accepted only when the bound exceeds 2^-700 and every difference is below 2^100 in magnitude,
+/// so each of the (at most 60) products that may underflow contributes at most
+/// 2^-1075 * (2^100)^3 = 2^-775, far below the bound's margin. Overflow gives inf/NaN and the
+/// comparisons fail, so it falls through too.
 ///
 /// Sign conventions are kernel/predicates.h's: orient3d(a,b,c,d) = sign det[b-a; c-a; d-a];
 /// insphere POSITIVE when e is inside the sphere of positively oriented a, b, c, d.
 
 #include <cmath>
+#include <utility>
 
 #include "tessera/kernel/point.h"
 #include "tessera/kernel/sign.h"
@@ -26,7 +30,8 @@
 namespace tessera::delaunay::detail {
 
 inline constexpr double FILTER_EPS = 1.1102230246251565e-16;  // 2^-53
-inline constexpr double ORIENT_BOUND = 8.0 * FILTER_EPS;
+inline constexpr double POWER_BOUND = 24.0 * FILTER_EPS;
+inline constexpr double ORIENT_STATIC = 50.0 * FILTER_EPS;
 inline constexpr double INSPHERE_BOUND = 17.0 * FILTER_EPS;
 inline constexpr double MIN_BOUND = 0x1p-700;
 inline constexpr double MAX_DIFF = 0x1p100;
@@ -44,24 +49,20 @@ inline double orient3d_value(const Point3& a, const Point3& b, const Point3& c, 
          daz * (bax * cay - bay * cax);
 }
 
-/// Certified sign of orient3d, or ZERO when undecided.
+/// Certified sign of orient3d, or ZERO when undecided. Semi-static bound: with X, Y, Z the
+/// largest |difference| per axis, Shewchuk's permanent is <= 6 XYZ, so 8 eps * permanent <=
+/// 48 eps XYZ; we use ORIENT_STATIC = 50 eps (the margin covers rounding of the bound itself).
 inline Sign orient3d_filter(const Point3& a, const Point3& b, const Point3& c, const Point3& d) {
   const double bax = b.x - a.x, bay = b.y - a.y, baz = b.z - a.z;
   const double cax = c.x - a.x, cay = c.y - a.y, caz = c.z - a.z;
   const double dax = d.x - a.x, day = d.y - a.y, daz = d.z - a.z;
-  const double p1 = bay * caz, p2 = baz * cay;
-  const double p3 = baz * cax, p4 = bax * caz;
-  const double p5 = bax * cay, p6 = bay * cax;
-  const double det = dax * (p1 - p2) + day * (p3 - p4) + daz * (p5 - p6);
-  const double perm = std::fabs(dax) * (std::fabs(p1) + std::fabs(p2)) +
-                      std::fabs(day) * (std::fabs(p3) + std::fabs(p4)) +
-                      std::fabs(daz) * (std::fabs(p5) + std::fabs(p6));
-  const double bound = ORIENT_BOUND * perm;
-  if (!(bound > MIN_BOUND)) return Sign::ZERO;
-  // Every |difference| < 2^100 (a NaN fails the test and falls through).
-  const double m1 = max2(max2(std::fabs(bax), std::fabs(bay)), max2(std::fabs(baz), std::fabs(cax)));
-  const double m2 = max2(max2(std::fabs(cay), std::fabs(caz)), max2(std::fabs(dax), std::fabs(day)));
-  if (!(max2(max2(m1, m2), std::fabs(daz)) < MAX_DIFF)) return Sign::ZERO;
+  const double det = dax * (bay * caz - baz * cay) + day * (baz * cax - bax * caz) +
+                     daz * (bax * cay - bay * cax);
+  const double mx = max2(max2(std::fabs(bax), std::fabs(cax)), std::fabs(dax));
+  const double my = max2(max2(std::fabs(bay), std::fabs(cay)), std::fabs(day));
+  const double mz = max2(max2(std::fabs(baz), std::fabs(caz)), std::fabs(daz));
+  const double bound = ORIENT_STATIC * mx * my * mz;
+  if (!(bound > MIN_BOUND) || !(max2(max2(mx, my), mz) < MAX_DIFF)) return Sign::ZERO;
   if (det > bound) return Sign::POSITIVE;
   if (-det > bound) return Sign::NEGATIVE;
   return Sign::ZERO;
@@ -97,6 +98,8 @@ inline Sign insphere_filter(const Point3& a, const Point3& b, const Point3& c, c
   // orientation, which is the opposite of ours: negate.
   const double det = (clift * dab - dlift * abc) + (alift * bcd - blift * cda);
 
+  // Shewchuk's permanent (not a semi-static bound: nearly cospherical inputs, e.g. points on a
+  // sphere, need the tighter dynamic bound to stay out of the exact stage).
   const double az = std::fabs(aez), bz = std::fabs(bez), cz = std::fabs(cez), dz = std::fabs(dez);
   const double p_ab = std::fabs(aexbey) + std::fabs(bexaey);
   const double p_bc = std::fabs(bexcey) + std::fabs(cexbey);
@@ -110,10 +113,137 @@ inline Sign insphere_filter(const Point3& a, const Point3& b, const Point3& c, c
                       (p_bc * az + p_ac * bz + p_ab * cz) * dlift;
   const double bound = INSPHERE_BOUND * perm;
   if (!(bound > MIN_BOUND)) return Sign::ZERO;
-  const double m = max2(max2(alift, blift), max2(clift, dlift));
+  if (!(max2(max2(alift, blift), max2(clift, dlift)) < MAX_DIFF * MAX_DIFF)) return Sign::ZERO;
+  if (det > bound) return Sign::POSITIVE;
+  if (-det > bound) return Sign::NEGATIVE;
+  return Sign::ZERO;
+}
+
+/// Certified sign of power_test3((a,wa),...,(e,we)) (kernel convention), or ZERO when undecided.
+/// The lifted coordinate is |q|^2 - (w - we) with q the translated point; the permanent uses
+/// |q|^2 + |w - we| as the lift's magnitude, and the constant grows from 17 eps to 24 eps for the
+/// two extra roundings of the weight difference (lift error <= (|q|^2 + |dw|) * (3 eps + 2 eps)
+/// instead of |q|^2 * 3 eps in Shewchuk's derivation).
+inline Sign power_filter(const Point3& a, double wa, const Point3& b, double wb, const Point3& c,
+                         double wc, const Point3& d, double wd, const Point3& e, double we) {
+  const double aex = a.x - e.x, aey = a.y - e.y, aez = a.z - e.z;
+  const double bex = b.x - e.x, bey = b.y - e.y, bez = b.z - e.z;
+  const double cex = c.x - e.x, cey = c.y - e.y, cez = c.z - e.z;
+  const double dex = d.x - e.x, dey = d.y - e.y, dez = d.z - e.z;
+
+  const double aexbey = aex * bey, bexaey = bex * aey;
+  const double bexcey = bex * cey, cexbey = cex * bey;
+  const double cexdey = cex * dey, dexcey = dex * cey;
+  const double dexaey = dex * aey, aexdey = aex * dey;
+  const double aexcey = aex * cey, cexaey = cex * aey;
+  const double bexdey = bex * dey, dexbey = dex * bey;
+  const double ab = aexbey - bexaey, bc = bexcey - cexbey, cd = cexdey - dexcey;
+  const double da = dexaey - aexdey, ac = aexcey - cexaey, bd = bexdey - dexbey;
+
+  const double abc = aez * bc - bez * ac + cez * ab;
+  const double bcd = bez * cd - cez * bd + dez * bc;
+  const double cda = cez * da + dez * ac + aez * cd;
+  const double dab = dez * ab + aez * bd + bez * da;
+
+  const double asq = aex * aex + aey * aey + aez * aez, adw = wa - we;
+  const double bsq = bex * bex + bey * bey + bez * bez, bdw = wb - we;
+  const double csq = cex * cex + cey * cey + cez * cez, cdw = wc - we;
+  const double dsq = dex * dex + dey * dey + dez * dez, ddw = wd - we;
+  const double alift = asq - adw, blift = bsq - bdw, clift = csq - cdw, dlift = dsq - ddw;
+  const double amag = asq + std::fabs(adw), bmag = bsq + std::fabs(bdw);
+  const double cmag = csq + std::fabs(cdw), dmag = dsq + std::fabs(ddw);
+  // Shewchuk's determinant is positive for "inside" when a,b,c,d have *his* positive
+  // orientation, which is the opposite of ours: negate.
+  const double det = (clift * dab - dlift * abc) + (alift * bcd - blift * cda);
+
+  const double az = std::fabs(aez), bz = std::fabs(bez), cz = std::fabs(cez), dz = std::fabs(dez);
+  const double p_ab = std::fabs(aexbey) + std::fabs(bexaey);
+  const double p_bc = std::fabs(bexcey) + std::fabs(cexbey);
+  const double p_cd = std::fabs(cexdey) + std::fabs(dexcey);
+  const double p_da = std::fabs(dexaey) + std::fabs(aexdey);
+  const double p_ac = std::fabs(aexcey) + std::fabs(cexaey);
+  const double p_bd = std::fabs(bexdey) + std::fabs(dexbey);
+  const double perm = (p_cd * bz + p_bd * cz + p_bc * dz) * amag +
+                      (p_da * cz + p_ac * dz + p_cd * az) * bmag +
+                      (p_ab * dz + p_bd * az + p_da * bz) * cmag +
+                      (p_bc * az + p_ac * bz + p_ab * cz) * dmag;
+  const double bound = POWER_BOUND * perm;
+  if (!(bound > MIN_BOUND)) return Sign::ZERO;
+  const double m = max2(max2(asq, bsq), max2(csq, dsq));
   if (!(m < MAX_DIFF * MAX_DIFF)) return Sign::ZERO;  // |difference| < 2^100 on every axis
   if (det > bound) return Sign::POSITIVE;
   if (-det > bound) return Sign::NEGATIVE;
+  return Sign::ZERO;
+}
+
+// ---- exact fast path for small integer differences ---------------------------------------------
+//
+// When every difference is an integer of magnitude <= 2^16 (orient3d) or <= 2^8 (insphere), every
+// intermediate of the double evaluation above is an integer below 2^53, so the double result is
+// exact, zero included. Integer grids (the worst case of the perturbation) take this path instead
+// of the GMP evaluation.
+
+/// True when |d| <= limit and d is an integer (limit < 2^53).
+inline bool small_integer(double d, double limit) {
+  return std::fabs(d) <= limit && double(static_cast<long long>(d)) == d;
+}
+
+/// Exact sign of orient3d when the differences are small integers; `ok` false otherwise.
+inline Sign orient3d_small_integer(const Point3& a, const Point3& b, const Point3& c,
+                                   const Point3& d, bool& ok) {
+  const double t[9] = {b.x - a.x, b.y - a.y, b.z - a.z, c.x - a.x, c.y - a.y,
+                       c.z - a.z, d.x - a.x, d.y - a.y, d.z - a.z};
+  ok = true;
+  for (const double x : t) ok = ok && small_integer(x, 65536.0);
+  if (!ok) return Sign::ZERO;
+  return sign_of(orient3d_value(a, b, c, d));
+}
+
+/// Exact sign of insphere when the differences are small integers; `ok` false otherwise.
+inline Sign insphere_small_integer(const Point3& a, const Point3& b, const Point3& c,
+                                   const Point3& d, const Point3& e, bool& ok) {
+  const Point3 q[4] = {a - e, b - e, c - e, d - e};
+  ok = true;
+  for (const Point3& x : q)
+    ok = ok && small_integer(x.x, 256.0) && small_integer(x.y, 256.0) && small_integer(x.z, 256.0);
+  if (!ok) return Sign::ZERO;
+  const double l[4] = {squared_norm(q[0]), squared_norm(q[1]), squared_norm(q[2]),
+                       squared_norm(q[3])};
+  // det[q_i, l_i] expanded along the lift column; orient3d_value(0, x, y, z) = det[x; y; z].
+  const Point3 o{0, 0, 0};
+  const double det = -l[0] * orient3d_value(o, q[1], q[2], q[3]) +
+                     l[1] * orient3d_value(o, q[0], q[2], q[3]) -
+                     l[2] * orient3d_value(o, q[0], q[1], q[3]) +
+                     l[3] * orient3d_value(o, q[0], q[1], q[2]);
+  // det[q_i | l_i] is negative for e inside positively oriented a..d (checked against
+  // kernel::insphere by tests/delaunay/test_triangulation3_regular.cpp).
+  return sign_of(-det);
+}
+
+/// Symbolic perturbation of an exactly cospherical insphere test, CGAL's scheme (Devillers &
+/// Teillaud 2011; CGAL's Delaunay_triangulation_3::side_of_oriented_sphere): the points are
+/// perturbed in lexicographic order, largest first; the two largest decide. `orient` is an exact
+/// orient3d. Precondition: a..d positively oriented, the five points pairwise distinct,
+/// insphere(a,b,c,d,e) == ZERO. Never returns ZERO (returns ZERO only if the precondition fails).
+template <class Orient>
+Sign insphere_perturbation(const Point3& a, const Point3& b, const Point3& c, const Point3& d,
+                           const Point3& e, Orient&& orient) {
+  const Point3* p[5] = {&a, &b, &c, &d, &e};
+  auto less = [](const Point3* x, const Point3* y) {
+    return x->x < y->x || (x->x == y->x && (x->y < y->y || (x->y == y->y && x->z < y->z)));
+  };
+  // Insertion sort of five pointers.
+  for (int i = 1; i < 5; ++i)
+    for (int j = i; j > 0 && less(p[j], p[j - 1]); --j) std::swap(p[j], p[j - 1]);
+  for (int i = 4; i > 2; --i) {
+    Sign o = Sign::ZERO;
+    if (p[i] == &e) return Sign::NEGATIVE;
+    if (p[i] == &d) o = orient(a, b, c, e);
+    else if (p[i] == &c) o = orient(a, b, e, d);
+    else if (p[i] == &b) o = orient(a, e, c, d);
+    else o = orient(e, b, c, d);
+    if (o != Sign::ZERO) return o;
+  }
   return Sign::ZERO;
 }
 

@@ -68,6 +68,7 @@ Index Triangulation3::walk_inexact_(const Point3& p, Index c) const {
     ++steps;
     if (!moved) break;
   }
+  if (steps >= std::uint64_t(INEXACT_WALK_STEPS)) ++counters_.exact_walk_restarts;
   counters_.walk_steps += steps;
   return c;
 }

@@ -117,8 +117,22 @@ Index Triangulation3::move(Index v, const Point3& p) {
   const bool collision = loc.type == LocateType::on_vertex;  // p is another vertex's point
   bool in_place = !collision;
   std::vector<Index> star;
+  star.reserve(64);
   if (in_place) {
-    incident_cells(v, star);
+    // The star, breadth-first through the facets that contain v; MARK_CONFLICT marks its cells
+    // while the test runs (cleared below on every path).
+    star.push_back(vertex_cell_[v]);
+    cell_mark_[vertex_cell_[v]] |= MARK_CONFLICT;
+    for (std::size_t i = 0; i < star.size(); ++i) {
+      const Index c = star[i];
+      for (int k = 0; k < 4; ++k) {
+        if (cell_vertex_[4 * c + Index(k)] == v) continue;
+        const Index n = cell_neighbor_[4 * c + Index(k)] >> 2;
+        if (cell_mark_[n] & MARK_CONFLICT) continue;
+        cell_mark_[n] |= MARK_CONFLICT;
+        star.push_back(n);
+      }
+    }
     if (is_regular())
       for (const Index c : star) in_place = in_place && !(cell_mark_[c] & MARK_HIDDEN);
   }
@@ -128,29 +142,36 @@ Index Triangulation3::move(Index v, const Point3& p) {
     for (const Index c : star) {
       if (is_infinite_cell(c)) continue;
       const Index* cv = &cell_vertex_[4 * c];
-      if (kp::orient3d(points_[cv[0]], points_[cv[1]], points_[cv[2]], points_[cv[3]]) !=
+      if (orient_(points_[cv[0]], points_[cv[1]], points_[cv[2]], points_[cv[3]]) !=
           Sign::POSITIVE) {
         in_place = false;
         break;
       }
     }
+    // Every facet of a star cell once (the test of a facet from either side is the same
+    // perturbed determinant): inner facets from their smaller cell, boundary facets from inside.
     for (std::size_t i = 0; in_place && i < star.size(); ++i) {
       const Index c = star[i];
       for (int k = 0; k < 4 && in_place; ++k) {
         const Index g = cell_neighbor_[4 * c + Index(k)];
-        const Index qn = cell_vertex_[g];               // apex of the neighbour
+        const Index n = g >> 2;
+        if ((cell_mark_[n] & MARK_CONFLICT) && n < c) continue;
+        const Index qn = cell_vertex_[g];                 // apex of the neighbour
         const Index qc = cell_vertex_[4 * c + Index(k)];  // apex of c
-        if (qn != INFINITE_VERTEX && in_conflict_(c, qn)) in_place = false;
-        else if (qc != INFINITE_VERTEX && in_conflict_(g >> 2, qc)) in_place = false;
+        if (qn != INFINITE_VERTEX) in_place = !in_conflict_(c, qn);
+        else in_place = !in_conflict_(n, qc);
       }
     }
     points_[v] = old;
+    for (const Index c : star) cell_mark_[c] &= std::uint8_t(~MARK_CONFLICT);
     if (in_place) {
       if (observer_ != nullptr) observer_->cells_destroyed(star);
       points_[v] = p;
       if (observer_ != nullptr) observer_->cells_created(star);
       return v;
     }
+  } else {
+    for (const Index c : star) cell_mark_[c] &= std::uint8_t(~MARK_CONFLICT);  // empty on collision
   }
 
   // ---- removal and re-insertion ---------------------------------------------------------------

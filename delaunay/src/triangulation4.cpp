@@ -158,6 +158,12 @@ Index Triangulation4::new_cell() {
   }
   const Index c = Index(cells_.size() / 10);
   TESSERA_ASSERT_MSG(c < kBoundaryFlag / 5 - 1, "Triangulation4: cell index overflow");
+  if (cells_.size() == cells_.capacity()) {
+    // Grow by a quarter rather than doubling: this array is most of the memory.
+    const std::size_t more = cells_.size() / 40 + 64;
+    cells_.reserve(cells_.size() + 10 * more);
+    mark_.reserve(mark_.size() + more);
+  }
   cells_.resize(cells_.size() + 10, NONE);
   mark_.push_back(0);
   return c;
@@ -605,8 +611,7 @@ void Triangulation4::insert_vertex(Index v, Index hint_cell) {
         c = facet_cell4(ref);
         a = facet_index4(ref);
         const Index* nv = cell_ptr(c);
-        e = 0;
-        while (nv[e] != keep) ++e;
+        e = (nv[1] == keep) + 2 * (nv[2] == keep) + 3 * (nv[3] == keep) + 4 * (nv[4] == keep);
       }
     }
   }

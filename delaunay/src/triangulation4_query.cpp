@@ -1,44 +1,19 @@
 // SPDX-License-Identifier: MIT
 /// \file
 /// Triangulation4: counters, cell lists and the Voronoi (power diagram) dual: circumcenters and
-/// dual edges of 3-facets. Constructions are in double precision.
+/// dual edges of 3-facets. Centers come from kernel/constructions.h (certified double, exact
+/// fallback); the hull normal of a dual ray is a plain double generalized cross product.
 
 #include <cmath>
 #include <utility>
 
 #include "tessera/common/error.h"
 #include "tessera/delaunay/triangulation4.h"
+#include "tessera/kernel/constructions.h"
 
 namespace tessera::delaunay {
 
 namespace {
-
-/// Solves the 4x4 system A x = b by Gaussian elimination with partial pivoting. Returns false
-/// when a pivot is exactly zero (degenerate cell; cannot happen for a positive cell unless the
-/// system underflows).
-bool solve4(double a[4][4], double b[4], double x[4]) {
-  for (int col = 0; col < 4; ++col) {
-    int piv = col;
-    for (int r = col + 1; r < 4; ++r)
-      if (std::fabs(a[r][col]) > std::fabs(a[piv][col])) piv = r;
-    if (a[piv][col] == 0.0) return false;
-    if (piv != col) {
-      for (int k = 0; k < 4; ++k) std::swap(a[piv][k], a[col][k]);
-      std::swap(b[piv], b[col]);
-    }
-    for (int r = col + 1; r < 4; ++r) {
-      const double m = a[r][col] / a[col][col];
-      for (int k = col; k < 4; ++k) a[r][k] -= m * a[col][k];
-      b[r] -= m * b[col];
-    }
-  }
-  for (int r = 3; r >= 0; --r) {
-    double s = b[r];
-    for (int k = r + 1; k < 4; ++k) s -= a[r][k] * x[k];
-    x[r] = s / a[r][r];
-  }
-  return true;
-}
 
 double det3(const double m[3][3]) {
   return m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) -
@@ -57,6 +32,11 @@ Triangulation4Stats Triangulation4::stats() const {
   s.pending = built_ ? 0 : pts_.size();
   s.cells = num_cells_;
   s.finite_cells = num_cells_ - num_infinite_cells_;
+  auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+  s.memory_bytes = bytes(pts_) + bytes(wts_) + bytes(vertex_cell_) + bytes(status_) +
+                   bytes(ext_of_) + bytes(int_of_) + bytes(cells_) + bytes(mark_) +
+                   bytes(vertex_stamp_) + bytes(stack_) + bytes(conflict_) + bytes(outside_) +
+                   bytes(removed_vertices_) + bytes(boundary_) + bytes(basis_) + bytes(pending_);
   return s;
 }
 
@@ -71,22 +51,10 @@ Point4 Triangulation4::circumcenter(Index c) const {
   TESSERA_ASSERT_MSG(!is_free(c) && !is_infinite(c),
                      "Triangulation4::circumcenter: needs a finite live cell");
   const Index* cv = cell_ptr(c);
-  const Point4& p0 = pts_[cv[0]];
-  const double w0 = iweight(cv[0]);
-  double a[4][4], b[4], x[4];
-  for (int i = 0; i < 4; ++i) {
-    const Point4& pi = pts_[cv[i + 1]];
-    double n2 = 0;
-    for (int k = 0; k < 4; ++k) {
-      const double d = pi[k] - p0[k];
-      a[i][k] = 2 * d;
-      n2 += d * d;
-    }
-    b[i] = n2 - iweight(cv[i + 1]) + w0;
-  }
-  const bool ok = solve4(a, b, x);
-  TESSERA_ASSERT_MSG(ok, "Triangulation4::circumcenter: singular cell");
-  return Point4{{p0[0] + x[0], p0[1] + x[1], p0[2] + x[2], p0[3] + x[3]}};
+  if (!options_.weighted)
+    return kernel::circumcenter(pts_[cv[0]], pts_[cv[1]], pts_[cv[2]], pts_[cv[3]], pts_[cv[4]]);
+  auto w = [&](Index u) { return WeightedPoint4{pts_[u], wts_[u]}; };
+  return kernel::orthosphere(w(cv[0]), w(cv[1]), w(cv[2]), w(cv[3]), w(cv[4])).center;
 }
 
 DualEdge4 Triangulation4::dual(const Facet4& facet) const {

@@ -225,8 +225,9 @@ TetMesh parse_gmsh(std::string_view text, const std::string& name) {
       std::size_t blocks = next_count("node block count");
       std::size_t total = next_count("node count");
       next_int("min node tag"), next_int("max node tag");
-      m.vertices.reserve(total);
-      node_index.reserve(total);
+      // A node takes at least 8 bytes of text (tag and three coordinates).
+      m.vertices.reserve(std::min(total, text.size() / 8));
+      node_index.reserve(std::min(total, text.size() / 8));
       for (std::size_t b = 0; b < blocks; ++b) {
         int dim = as_int(next_int("entity dimension"));
         next_int("entity tag");

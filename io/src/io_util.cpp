@@ -7,6 +7,7 @@
 #include <bit>
 #include <charconv>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <memory>
@@ -17,6 +18,8 @@
 namespace tessera::io::detail {
 
 std::string read_file(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw InvalidInput("cannot open file '" + path + "': it is a directory");
   // A C FILE* with one fread of the whole size: the fastest portable whole-file read.
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(path.c_str(), "rb"), &std::fclose);
   if (!f) throw InvalidInput("cannot open file '" + path + "'");

@@ -189,7 +189,8 @@ TriangleSurface parse_ply(std::string_view data, const std::string& name) {
       if (xyz[0] < 0 || xyz[1] < 0 || xyz[2] < 0) fail(name, "vertex element without x, y and z properties");
       if (e.count >= NONE) fail(name, "too many vertices");
       have_vertex = true;
-      s.vertices.reserve(std::min<std::uint64_t>(e.count, 1u << 24));
+      // A vertex takes at least 6 bytes of ASCII or 12 of binary data.
+      s.vertices.reserve(static_cast<std::size_t>(std::min<std::uint64_t>(e.count, data.size() / 6)));
     }
     if (is_face) {
       if (idx < 0) fail(name, "face element without a 'vertex_indices' list");

@@ -64,14 +64,18 @@ inline double max_abs(double m, double x) {
 }
 inline double max2(double a, double b) { return a > b ? a : b; }
 
-void check_finite(const Point3& p, const char* what, const char* arg) {
-  if (!is_finite(p)) throw InvalidInput(std::string(what) + ": non-finite coordinate in " + arg);
+[[noreturn, gnu::cold, gnu::noinline]] void throw_non_finite(const char* what, const char* kind,
+                                                         const char* arg) {
+  throw InvalidInput(std::string(what) + ": non-finite " + kind + " of " + arg);
 }
-void check_finite(const Point4& p, const char* what, const char* arg) {
-  if (!is_finite(p)) throw InvalidInput(std::string(what) + ": non-finite coordinate in " + arg);
+inline void check_finite(const Point3& p, const char* what, const char* arg) {
+  if (!is_finite(p)) [[unlikely]] throw_non_finite(what, "coordinate", arg);
 }
-void check_weight(double w, const char* what, const char* arg) {
-  if (!std::isfinite(w)) throw InvalidInput(std::string(what) + ": non-finite weight of " + arg);
+inline void check_finite(const Point4& p, const char* what, const char* arg) {
+  if (!is_finite(p)) [[unlikely]] throw_non_finite(what, "coordinate", arg);
+}
+inline void check_weight(double w, const char* what, const char* arg) {
+  if (!std::isfinite(w)) [[unlikely]] throw_non_finite(what, "weight", arg);
 }
 
 const char* const kArg[5] = {"a", "b", "c", "d", "e"};
@@ -85,12 +89,15 @@ bool finish_double(const Vp* num, const Vp& den, const double* p0, int e, double
   const double eD = detail::error_bound(den);
   const double aden = std::fabs(den.v);
   if (!(eD < 0.5 * aden)) return false;  // nearly flat (or flat): exact stage decides
+  // x_j = num_j * (0.5 / den): two roundings (relative 2u + u^2) instead of a division each.
+  // |num/den - N/D| <= (e_num + |num/den| e_den) / (|den| - e_den).
+  const double half_inv = 0.5 / den.v;
+  const double err_scale = kInflate * 0.5 / (aden - eD);
   double x[N], ex[N], xmax = 0;
   for (int j = 0; j < N; ++j) {
-    const double q = num[j].v / den.v;
-    x[j] = 0.5 * q;
-    ex[j] = kInflate * (detail::error_bound(num[j]) + std::fabs(q) * eD) / (2 * (aden - eD)) +
-            kU * std::fabs(x[j]);
+    x[j] = num[j].v * half_inv;
+    ex[j] = err_scale * (detail::error_bound(num[j]) + 2 * std::fabs(x[j]) * eD) +
+            (2.001 * kU) * std::fabs(x[j]);
     xmax = max_abs(xmax, x[j]);
   }
   const double up = pow2(e), down = pow2(-e);

@@ -2,9 +2,9 @@
 #pragma once
 /// \file
 /// Private to constructions*.cpp: the closed forms of constructions.h written once, generic in
-/// the number type. Instantiated with `Vp` (double value + permanent + rounding depth, for the
-/// floating-point stage and its Higham error bound) and with `Int` (GMP integers, for the exact
-/// stage). Every formula returns a numerator and a denominator with x = num / (2 den).
+/// the number type, instantiated with `Vp` (double value + permanent + rounding depth, for the
+/// floating-point stage) and with `Int` (GMP integers, for the exact stage). Every formula
+/// returns a numerator and a denominator with x = num / (2 den).
 
 #include <algorithm>
 #include <cmath>
@@ -13,7 +13,7 @@
 
 namespace tessera::kernel::detail {
 
-/// The double stage relies on full inlining so that the Vp depths fold to constants.
+/// The double stage relies on full inlining of the formulas (no calls per operation).
 #define TESSERA_FORMULA_INLINE [[gnu::always_inline]] inline
 
 /// A double evaluated together with its permanent p (the same expression with every leaf and
@@ -23,7 +23,8 @@ namespace tessera::kernel::detail {
 /// the permanent of the exact leaves (Higham, "Accuracy and Stability of Numerical Algorithms",
 /// 2nd ed., Lemma 3.1 and section 3.1), and P <= p / (1 - u)^d, so
 /// |v - exact| <= (d + 1) u p for d u < 1/100. Depths are data-independent, so after inlining
-/// the compiler folds them to constants.
+/// the compiler folds them to constants. (A running error bound, Higham section 3.3, was tried:
+/// it is 1.5x looser on these formulas.)
 struct Vp {
   double v = 0, p = 0;
   int d = 0;
@@ -35,7 +36,8 @@ TESSERA_FORMULA_INLINE Vp exact_leaf(double x) { return {x, std::fabs(x), 0}; }
 TESSERA_FORMULA_INLINE Vp operator+(const Vp& a, const Vp& b) { return {a.v + b.v, a.p + b.p, std::max(a.d, b.d) + 1}; }
 TESSERA_FORMULA_INLINE Vp operator-(const Vp& a, const Vp& b) { return {a.v - b.v, a.p + b.p, std::max(a.d, b.d) + 1}; }
 TESSERA_FORMULA_INLINE Vp operator*(const Vp& a, const Vp& b) { return {a.v * b.v, a.p * b.p, std::max(a.d, b.d) + 1}; }
-/// Rigorous absolute error bound of a.v (see Vp), inflated by 2^-1000 to cover underflow.
+/// Rigorous absolute error bound of a.v (see Vp), plus 2^-1000 to cover underflow (inputs are
+/// scaled to magnitude ~1, an underflow costs at most 2^-1074 absolute).
 TESSERA_FORMULA_INLINE double error_bound(const Vp& a) {
   constexpr double u = 0x1p-53;
   return double(a.d + 1) * u * a.p + 0x1p-1000;

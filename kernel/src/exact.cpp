@@ -3,8 +3,6 @@
 // predicates; see exact.h and predicates.h for the contracts.
 #include "tessera/kernel/exact.h"
 
-#include "tessera/common/error.h"
-
 #include <gmp.h>
 
 #include <algorithm>
@@ -13,6 +11,8 @@
 #include <cmath>
 #include <cstdint>
 #include <string>
+
+#include "tessera/common/error.h"
 
 namespace tessera::kernel::exact {
 namespace {
@@ -34,7 +34,8 @@ int sgn(const Z& z) { return mpz_sgn(z.v); }
 
 Sign to_sign(int s) { return s > 0 ? Sign::POSITIVE : (s < 0 ? Sign::NEGATIVE : Sign::ZERO); }
 
-[[noreturn, gnu::cold]] void throw_non_finite(const char* pred, int arg, const char* what, double v) {
+[[noreturn, gnu::cold]] void throw_non_finite(const char* pred, int arg, const char* what,
+                                              double v) {
   throw InvalidInput(std::string(pred) + ": argument " + std::to_string(arg + 1) + " has a " +
                      (std::isnan(v) ? "NaN " : "infinite ") + what);
 }
@@ -49,7 +50,7 @@ void check_w(const char* pred, int arg, double w) {
 /// Exponent of the lowest set bit of a finite non-zero double: |d| = odd * 2^low_exponent(d).
 int low_exponent(double d) {
   int e = 0;
-  const double f = std::frexp(std::fabs(d), &e);  // |d| = f 2^e, f in [1/2, 1), subnormals too
+  const double f = std::frexp(std::fabs(d), &e);    // |d| = f 2^e, f in [1/2, 1), subnormals too
   const auto m = std::uint64_t(std::ldexp(f, 53));  // exact: 53-bit integer
   return e - 53 + std::countr_zero(m);
 }
@@ -240,8 +241,8 @@ void load(Lifted& L, Scale& s, const char* pred, const P* const* pts, const doub
 
 /// Full in-sphere / power predicate on d+2 points; optional perturbation.
 template <class P>
-Sign lifted_predicate(const char* pred, const P* const* pts, const double* const* w,
-                      bool perturb, bool* perturbed) {
+Sign lifted_predicate(const char* pred, const P* const* pts, const double* const* w, bool perturb,
+                      bool* perturbed) {
   constexpr int d = dim_of<P>();
   Lifted L;
   Scale s;
@@ -344,7 +345,8 @@ Sign flat_predicate(const char* pred, const P* const* pts, const double* const* 
 
 }  // namespace
 
-// ---- 3D ------------------------------------------------------------------------------------------
+// ---- 3D
+// ------------------------------------------------------------------------------------------
 
 Sign orient3d(const Point3& a, const Point3& b, const Point3& c, const Point3& d) {
   const Point3* p[] = {&a, &b, &c, &d};
@@ -420,12 +422,11 @@ Sign coplanar_side_of_bounded_circle(const Point3& p, const Point3& q, const Poi
 Sign coplanar_side_of_bounded_circle_perturbed(const Point3& p, const Point3& q, const Point3& r,
                                                const Point3& s, bool* perturbed) {
   const Point3* pts[] = {&p, &q, &r, &s};
-  return flat_predicate("coplanar_side_of_bounded_circle_perturbed", pts, nullptr, true,
-                        perturbed);
+  return flat_predicate("coplanar_side_of_bounded_circle_perturbed", pts, nullptr, true, perturbed);
 }
 
-Sign coplanar_power_test(const WeightedPoint3& p, const WeightedPoint3& q,
-                         const WeightedPoint3& r, const WeightedPoint3& s) {
+Sign coplanar_power_test(const WeightedPoint3& p, const WeightedPoint3& q, const WeightedPoint3& r,
+                         const WeightedPoint3& s) {
   const Point3* pts[] = {&p.p, &q.p, &r.p, &s.p};
   const double* w[] = {&p.w, &q.w, &r.w, &s.w};
   return flat_predicate("coplanar_power_test", pts, w, false, nullptr);
@@ -481,8 +482,7 @@ Sign compare_power_distance(const Point3& p, const WeightedPoint3& q, const Weig
   return to_sign(sgn(acc));
 }
 
-Sign side_of_diametric_sphere(const Point3& p, const Point3& q, const Point3& r,
-                              const Point3& t) {
+Sign side_of_diametric_sphere(const Point3& p, const Point3& q, const Point3& r, const Point3& t) {
   // With u = q - p, v = r - p, w = u x v, the circumcentre of pqr is
   //   c = p + N / (2|w|^2),  N = |u|^2 (v x w) + |v|^2 (w x u),
   // and t' = t - p is inside the sphere of centre c through p iff |t' - (c-p)|^2 < |c-p|^2, i.e.
@@ -522,7 +522,8 @@ Sign side_of_diametric_sphere(const Point3& p, const Point3& q, const Point3& r,
   return to_sign(sgn(tn));
 }
 
-// ---- 4D ------------------------------------------------------------------------------------------
+// ---- 4D
+// ------------------------------------------------------------------------------------------
 
 Sign orient4d(const Point4& a, const Point4& b, const Point4& c, const Point4& d, const Point4& e) {
   const Point4* p[] = {&a, &b, &c, &d, &e};

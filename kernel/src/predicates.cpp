@@ -2,16 +2,17 @@
 // Public predicates: the out-of-line ones, and the cold paths of the inline ones (predicates.h).
 #include "tessera/kernel/predicates.h"
 
-#include "tessera/common/error.h"
-
 #include <cmath>
 #include <string>
+#include <utility>
+
+#include "tessera/common/error.h"
 
 namespace tessera::kernel {
 namespace {
 
-using detail::CounterKind;
 using detail::count;
+using detail::CounterKind;
 
 /// Bookkeeping of a call that reached the exact stage.
 inline void count_exact(PredicateId id) {
@@ -72,8 +73,8 @@ Sign orient3d_proj(const Point4& p, const Point4& q, const Point4& r, const Poin
 
 // ---- double apex for the coplanar / cohyperplanar filters (predicates_filter.h) -----------------
 // a' = p + s n', n' the normal of the flat computed in double, s > 0 scaling n' to the size of the
-// edges (so that p + s n' does not round back onto p). Any apex strictly on the positive side of the
-// flat gives the exact answer for a query in the flat; orient(..., a') certifies that side.
+// edges (so that p + s n' does not round back onto p). Any apex strictly on the positive side of
+// the flat gives the exact answer for a query in the flat; orient(..., a') certifies that side.
 
 double max_abs(const double* v, int n) {
   double m = 0;
@@ -150,6 +151,81 @@ int flat4_power_filter(const WeightedPoint4& p, const WeightedPoint4& q, const W
 constexpr int kProj2[3][2] = {{0, 1}, {1, 2}, {0, 2}};
 constexpr int kDrop3[4] = {3, 2, 1, 0};
 
+// ---- stage 1b: small integer coordinates are evaluated exactly in double --------------------------
+// Integer grids are the common degenerate input and make the filter fail on every exact zero.
+// When every input coordinate is an integer and every translated coordinate is at most B in
+// absolute value, every intermediate value of the filter's evaluation is an integer bounded by the
+// V(det) of predicates_filter.h (orient3d: 6B^3, insphere: 72B^5, orient4d: 24B^4,
+// insphere4: 480B^6), all below 2^53 for the B below, so the double determinant is exact, ZERO
+// included (the translated differences of integers below 2^52 whose difference is at most B are
+// exact too). Costs tens of ns instead of the microseconds of the GMP stage. The perturbation of
+// such input is decided in double as well (its coefficients are orientations of the same points).
+
+/// True when every value is an integer of magnitude <= 2^52.
+bool all_integers(const double* v, int n) {
+  for (int i = 0; i < n; ++i) {
+    const double a = std::fabs(v[i]);
+    if (!(a <= 0x1p52) || (a + 0x1p52) - 0x1p52 != a) return false;
+  }
+  return true;
+}
+const double* coord_ptr(const Point3& p) { return &p.x; }
+const double* coord_ptr(const Point4& p) { return p.c.data(); }
+
+/// All coordinates integers and |p_i - o| <= B coordinate-wise (o is one of the p_i).
+template <class P, int N>
+bool small_integers(const P* const (&p)[N], const P& o, double B) {
+  constexpr std::size_t d = sizeof(P) / sizeof(double);
+  for (const P* q : p) {
+    if (!all_integers(coord_ptr(*q), int(d))) return false;
+    for (std::size_t k = 0; k < d; ++k)
+      if (!(std::fabs((*q)[k] - o[k]) <= B)) return false;
+  }
+  return true;
+}
+constexpr double kIntOrient3d = 0x1p16, kIntSphere3 = 0x1p9, kIntOrient4d = 0x1p12,
+                 kIntSphere4 = 0x1p7;
+
+int exact_sign(double det) { return (det > 0) - (det < 0); }
+
+/// Weighted version: small-integer points (bound B) and integer weights with |w_i - w_q| <= B^2,
+/// so that the lift is at most 4B^2 (3D: V(det) <= 96B^5 < 2^53 for B = 2^9; 4D: V(det) <= 600B^6
+/// < 2^53 for B = 2^7).
+template <class W, int N>
+bool small_integers_weighted(const W* const (&p)[N], const W& o, double B) {
+  using P = decltype(o.p);
+  const P* q[N];
+  for (int i = 0; i < N; ++i) {
+    q[i] = &p[i]->p;
+    if (!all_integers(&p[i]->w, 1) || !(std::fabs(p[i]->w - o.w) <= B * B)) return false;
+  }
+  return small_integers(q, o.p, B);
+}
+
+/// The perturbation of exact.cpp (perturbed_result) for small-integer input, with the
+/// coefficient orientations evaluated exactly in double (their magnitudes are below those of the
+/// in-sphere determinant). N = d + 2 points, the query last.
+template <class P, int N, class Orient>
+Sign perturbed_small_integers(const P* const (&p)[N], Orient&& orient) {
+  int idx[N];
+  for (int i = 0; i < N; ++i) idx[i] = i;
+  // insertion sort, lexicographically decreasing (N <= 6)
+  for (int i = 1; i < N; ++i)
+    for (int j = i; j > 0 && compare_lexicographic(*p[idx[j]], *p[idx[j - 1]]) == Sign::POSITIVE;
+         --j)
+      std::swap(idx[j], idx[j - 1]);
+  for (int t = 0; t < N; ++t) {
+    const int k = idx[t];
+    const P* rest[N - 1];
+    int m = 0;
+    for (int i = 0; i < N; ++i)
+      if (i != k) rest[m++] = p[i];
+    const int o = orient(rest);
+    if (o != 0) return static_cast<Sign>(((k + N) % 2 == 0) ? o : -o);
+  }
+  return Sign::ZERO;  // preconditions violated (duplicates or a flat simplex)
+}
+
 }  // namespace
 
 // ---- cold paths of the inline predicates -------------------------------------------------------
@@ -158,11 +234,24 @@ namespace detail {
 
 Sign orient3d_slow(const Point3& a, const Point3& b, const Point3& c, const Point3& d) {
   count_exact(PredicateId::orient3d);
+  const Point3* p[] = {&a, &b, &c, &d};
+  if (small_integers(p, a, kIntOrient3d))
+    return static_cast<Sign>(exact_sign(filter::orient3d_value(a, b, c, d).det));
   return exact::orient3d(a, b, c, d);
 }
 
 Sign insphere_slow(const Point3& a, const Point3& b, const Point3& c, const Point3& d,
                    const Point3& e, bool perturb) {
+  const Point3* p[] = {&a, &b, &c, &d, &e};
+  if (small_integers(p, e, kIntSphere3)) {
+    const int s = -exact_sign(filter::insphere_value(a, b, c, d, e).det);
+    count_exact(PredicateId::insphere);
+    if (s != 0 || !perturb) return static_cast<Sign>(s);
+    count(PredicateId::insphere, CounterKind::perturbed);
+    return perturbed_small_integers(p, [](const Point3* const (&q)[4]) {
+      return exact_sign(filter::orient3d_value(*q[0], *q[1], *q[2], *q[3]).det);
+    });
+  }
   if (!perturb) {
     count_exact(PredicateId::insphere);
     return exact::insphere(a, b, c, d, e);
@@ -173,6 +262,17 @@ Sign insphere_slow(const Point3& a, const Point3& b, const Point3& c, const Poin
 
 Sign power_test3_slow(const WeightedPoint3& a, const WeightedPoint3& b, const WeightedPoint3& c,
                       const WeightedPoint3& d, const WeightedPoint3& e, bool perturb) {
+  const WeightedPoint3* p[] = {&a, &b, &c, &d, &e};
+  if (small_integers_weighted(p, e, kIntSphere3)) {
+    const int s = -exact_sign(filter::power_test3_value(a, b, c, d, e).det);
+    count_exact(PredicateId::power_test3);
+    if (s != 0 || !perturb) return static_cast<Sign>(s);
+    count(PredicateId::power_test3, CounterKind::perturbed);
+    const Point3* q[] = {&a.p, &b.p, &c.p, &d.p, &e.p};  // weights do not enter the coefficients
+    return perturbed_small_integers(q, [](const Point3* const (&r)[4]) {
+      return exact_sign(filter::orient3d_value(*r[0], *r[1], *r[2], *r[3]).det);
+    });
+  }
   if (!perturb) {
     count_exact(PredicateId::power_test3);
     return exact::power_test3(a, b, c, d, e);
@@ -184,23 +284,46 @@ Sign power_test3_slow(const WeightedPoint3& a, const WeightedPoint3& b, const We
 Sign orient4d_slow(const Point4& a, const Point4& b, const Point4& c, const Point4& d,
                    const Point4& e) {
   count_exact(PredicateId::orient4d);
+  const Point4* p[] = {&a, &b, &c, &d, &e};
+  if (small_integers(p, a, kIntOrient4d))
+    return static_cast<Sign>(exact_sign(filter::orient4d_value(a, b, c, d, e).det));
   return exact::orient4d(a, b, c, d, e);
 }
 
 Sign insphere4_slow(const Point4& a, const Point4& b, const Point4& c, const Point4& d,
                     const Point4& e, const Point4& f, bool perturb) {
+  const Point4* p[] = {&a, &b, &c, &d, &e, &f};
+  if (small_integers(p, f, kIntSphere4)) {
+    const int s = exact_sign(filter::insphere4_value(a, b, c, d, e, f).det);
+    count_exact(PredicateId::insphere4);
+    if (s != 0 || !perturb) return static_cast<Sign>(s);
+    count(PredicateId::insphere4, CounterKind::perturbed);
+    return perturbed_small_integers(p, [](const Point4* const (&q)[5]) {
+      return exact_sign(filter::orient4d_value(*q[0], *q[1], *q[2], *q[3], *q[4]).det);
+    });
+  }
   if (!perturb) {
     count_exact(PredicateId::insphere4);
     return exact::insphere4(a, b, c, d, e, f);
   }
-  return exact_perturbed(PredicateId::insphere4, [&](bool* u) {
-    return exact::insphere4_perturbed(a, b, c, d, e, f, u);
-  });
+  return exact_perturbed(PredicateId::insphere4,
+                         [&](bool* u) { return exact::insphere4_perturbed(a, b, c, d, e, f, u); });
 }
 
 Sign power_test4_slow(const WeightedPoint4& a, const WeightedPoint4& b, const WeightedPoint4& c,
                       const WeightedPoint4& d, const WeightedPoint4& e, const WeightedPoint4& f,
                       bool perturb) {
+  const WeightedPoint4* p[] = {&a, &b, &c, &d, &e, &f};
+  if (small_integers_weighted(p, f, kIntSphere4)) {
+    const int s = exact_sign(filter::power_test4_value(a, b, c, d, e, f).det);
+    count_exact(PredicateId::power_test4);
+    if (s != 0 || !perturb) return static_cast<Sign>(s);
+    count(PredicateId::power_test4, CounterKind::perturbed);
+    const Point4* q[] = {&a.p, &b.p, &c.p, &d.p, &e.p, &f.p};
+    return perturbed_small_integers(q, [](const Point4* const (&r)[5]) {
+      return exact_sign(filter::orient4d_value(*r[0], *r[1], *r[2], *r[3], *r[4]).det);
+    });
+  }
   if (!perturb) {
     count_exact(PredicateId::power_test4);
     return exact::power_test4(a, b, c, d, e, f);
@@ -252,8 +375,8 @@ Sign coplanar_side_of_bounded_circle_perturbed(const Point3& p, const Point3& q,
   });
 }
 
-Sign coplanar_power_test(const WeightedPoint3& p, const WeightedPoint3& q,
-                         const WeightedPoint3& r, const WeightedPoint3& s) {
+Sign coplanar_power_test(const WeightedPoint3& p, const WeightedPoint3& q, const WeightedPoint3& r,
+                         const WeightedPoint3& s) {
   detail::count_call(PredicateId::coplanar_power);
   if (const int f = flat3_power_filter(p, q, r, s); f != 0) return static_cast<Sign>(f);
   count_exact(PredicateId::coplanar_power);
@@ -287,10 +410,10 @@ Sign compare_power_distance(const Point3& p, const WeightedPoint3& q, const Weig
   return exact::compare_power_distance(p, q, r);
 }
 
-Sign side_of_diametric_sphere(const Point3& p, const Point3& q, const Point3& r,
-                              const Point3& t) {
+Sign side_of_diametric_sphere(const Point3& p, const Point3& q, const Point3& r, const Point3& t) {
   detail::count_call(PredicateId::diametric_sphere);
-  if (const int f = filter::side_of_diametric_sphere(p, q, r, t); f != 0) return static_cast<Sign>(f);
+  if (const int f = filter::side_of_diametric_sphere(p, q, r, t); f != 0)
+    return static_cast<Sign>(f);
   count_exact(PredicateId::diametric_sphere);
   return exact::side_of_diametric_sphere(p, q, r, t);
 }

@@ -28,7 +28,8 @@ struct Slot {
   }
 };
 
-[[noreturn]] void throw_parse_error(const std::string& expression, const mu::Parser::exception_type& e) {
+[[noreturn]] void throw_parse_error(const std::string& expression,
+                                    const mu::Parser::exception_type& e) {
   int pos = e.GetPos();
   if (pos < 0) pos = 0;
   if (pos > int(expression.size())) pos = int(expression.size());
@@ -56,7 +57,8 @@ struct ExpressionFunction::Impl {
         return s;
       }
     }
-    auto slot = std::make_unique<Slot>(expression);  // already validated: cannot throw a parse error
+    auto slot =
+        std::make_unique<Slot>(expression);  // already validated: cannot throw a parse error
     std::lock_guard<std::mutex> lock(mutex);
     all.push_back(std::move(slot));
     free.reserve(all.size());

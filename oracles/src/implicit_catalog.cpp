@@ -13,7 +13,9 @@ std::vector<CatalogSurface> make_catalog() {
   std::vector<CatalogSurface> c;
   c.push_back({"sphere", "x^2+y^2+z^2-1", "unit sphere (extent 1)", 1.6, 1.0, 1, 0,
                [](const Point3& p) { return p.x * p.x + p.y * p.y + p.z * p.z - 1.0; },
-               [](const Point3& p) { return Point3{2 * p.x, 2 * p.y, 2 * p.z}; }});
+               [](const Point3& p) {
+                 return Point3{2 * p.x, 2 * p.y, 2 * p.z};
+               }});
   c.push_back({"ellipsoid", "x^2+(y/0.6)^2+(z/0.4)^2-1",
                "ellipsoid with semi-axes 1, 0.6, 0.4 (extent 1; reach = min curvature radius "
                "0.4^2/1 = 0.16)",
@@ -36,8 +38,7 @@ std::vector<CatalogSurface> make_catalog() {
                  const double s = r > 0 ? 2 * (r - 0.7) / r : 0.0;
                  return Point3{s * p.x, s * p.y, 2 * p.z};
                }});
-  c.push_back({"tangle",
-               "(2.5*x)^4-5*(2.5*x)^2+(2.5*y)^4-5*(2.5*y)^2+(2.5*z)^4-5*(2.5*z)^2+11.8",
+  c.push_back({"tangle", "(2.5*x)^4-5*(2.5*x)^2+(2.5*y)^4-5*(2.5*y)^2+(2.5*z)^4-5*(2.5*z)^2+11.8",
                "tangle cube X^4-5X^2+Y^4-5Y^2+Z^4-5Z^2+11.8, X=2.5x.. (genus 5; farthest points "
                "on the diagonals at |p| = 1.389)",
                1.6, 0.0, 1, 5,
@@ -51,20 +52,20 @@ std::vector<CatalogSurface> make_catalog() {
                  return Point3{2.5 * (4 * X * X * X - 10 * X), 2.5 * (4 * Y * Y * Y - 10 * Y),
                                2.5 * (4 * Z * Z * Z - 10 * Z)};
                }});
-  c.push_back({"genus2", "((1.2*x+1)*(1.2*x)^2*(1.2*x-1)+(1.2*y)^2)^2+(1.2*z)^2-0.01",
-               "genus-2 surface ((X+1)X^2(X-1)+Y^2)^2+Z^2-0.01, X=1.2x.. (extent sqrt(1.1)/1.2 = 0.874)", 1.6,
-               0.0, 1, 2,
-               [](const Point3& p) {
-                 const double X = 1.2 * p.x, Y = 1.2 * p.y, Z = 1.2 * p.z;
-                 const double q = (X + 1) * X * X * (X - 1) + Y * Y;
-                 return q * q + Z * Z - 0.01;
-               },
-               [](const Point3& p) {
-                 const double X = 1.2 * p.x, Y = 1.2 * p.y, Z = 1.2 * p.z;
-                 const double q = (X + 1) * X * X * (X - 1) + Y * Y;
-                 return Point3{1.2 * 2 * q * (4 * X * X * X - 2 * X), 1.2 * 2 * q * 2 * Y,
-                               1.2 * 2 * Z};
-               }});
+  c.push_back(
+      {"genus2", "((1.2*x+1)*(1.2*x)^2*(1.2*x-1)+(1.2*y)^2)^2+(1.2*z)^2-0.01",
+       "genus-2 surface ((X+1)X^2(X-1)+Y^2)^2+Z^2-0.01, X=1.2x.. (extent sqrt(1.1)/1.2 = 0.874)",
+       1.6, 0.0, 1, 2,
+       [](const Point3& p) {
+         const double X = 1.2 * p.x, Y = 1.2 * p.y, Z = 1.2 * p.z;
+         const double q = (X + 1) * X * X * (X - 1) + Y * Y;
+         return q * q + Z * Z - 0.01;
+       },
+       [](const Point3& p) {
+         const double X = 1.2 * p.x, Y = 1.2 * p.y, Z = 1.2 * p.z;
+         const double q = (X + 1) * X * X * (X - 1) + Y * Y;
+         return Point3{1.2 * 2 * q * (4 * X * X * X - 2 * X), 1.2 * 2 * q * 2 * Y, 1.2 * 2 * Z};
+       }});
   c.push_back({"two-spheres", "min((x-0.5)^2+y^2+z^2-0.16,(x+0.5)^2+y^2+z^2-0.16)",
                "two disjoint spheres of radius 0.4 centred at (+-0.5, 0, 0) (extent 0.9; gap "
                "0.2, reach 0.1)",

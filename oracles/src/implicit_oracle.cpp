@@ -43,14 +43,16 @@ ImplicitOracle::ImplicitOracle(ScalarFunction f, const ImplicitOptions& options,
     : f_(std::move(f)), grad_(std::move(gradient)), options_(options) {
   const double R = options_.bounding_sphere.radius;
   if (!(R > 0) || !std::isfinite(R))
-    throw InvalidInput("implicit domain: bounding radius must be > 0 (got " + std::to_string(R) + ")");
+    throw InvalidInput("implicit domain: bounding radius must be > 0 (got " + std::to_string(R) +
+                       ")");
   if (!is_finite(options_.bounding_sphere.center))
     throw InvalidInput("implicit domain: bounding sphere centre is not finite");
   if (!(options_.relative_accuracy > 0) || !(options_.relative_accuracy < 1))
     throw InvalidInput("implicit domain: relative accuracy must be in (0, 1)");
   if (options_.grid_resolution < 4) options_.grid_resolution = 4;
   if (!(options_.sampling_step > 0)) options_.sampling_step = R / 32.0;
-  if (!(options_.fd_step > 0)) options_.fd_step = std::cbrt(std::numeric_limits<double>::epsilon()) * R;
+  if (!(options_.fd_step > 0))
+    options_.fd_step = std::cbrt(std::numeric_limits<double>::epsilon()) * R;
   tolerance_ = options_.relative_accuracy * R;
   TESSERA_ASSERT(bool(f_));
   check_bounding_sphere();
@@ -58,7 +60,8 @@ ImplicitOracle::ImplicitOracle(ScalarFunction f, const ImplicitOptions& options,
 
 ImplicitOracle ImplicitOracle::from_catalog(std::string_view name, ImplicitOptions options) {
   const CatalogSurface& s = find_implicit(name);
-  if (!(options.bounding_sphere.radius > 0)) options.bounding_sphere = {{0, 0, 0}, s.bounding_radius};
+  if (!(options.bounding_sphere.radius > 0))
+    options.bounding_sphere = {{0, 0, 0}, s.bounding_radius};
   if (!(options.reach > 0)) options.reach = s.reach;
   return ImplicitOracle(s.f, options, s.gradient);
 }
@@ -121,12 +124,24 @@ std::optional<Intersection> ImplicitOracle::intersect(const Point3& a, const Poi
   return find_crossing(a, b);
 }
 
+std::size_t ImplicitOracle::intersect_all(const Point3& a, const Point3& b, Intersection* out,
+                                          std::size_t capacity) const {
+  return scan(a, b, out, capacity, /*count_all=*/true);
+}
+
 std::optional<Intersection> ImplicitOracle::find_crossing(const Point3& a, const Point3& b) const {
+  Intersection r;
+  if (scan(a, b, &r, 1, /*count_all=*/false) == 0) return std::nullopt;
+  return r;
+}
+
+std::size_t ImplicitOracle::scan(const Point3& a, const Point3& b, Intersection* out,
+                                 std::size_t capacity, bool count_all) const {
   const Point3 d = b - a;
   const double len = norm(d);
-  if (!(len > 0)) return std::nullopt;
+  if (!(len > 0)) return 0;
   const auto span = clip_to_ball(a, b, options_.bounding_sphere, 0.0, 1.0);
-  if (!span) return std::nullopt;
+  if (!span) return 0;
   const double t0 = span->first, t1 = span->second;
   // g(t): f on the segment; a point outside the ball (a clipped end) counts as positive, and NaN
   // as positive, so the sign of g is exactly "not label 1".
@@ -138,24 +153,30 @@ std::optional<Intersection> ImplicitOracle::find_crossing(const Point3& a, const
     return v;
   };
   const int n = std::max(1, int(std::ceil((t1 - t0) * len / options_.sampling_step)));
-  double lo = t0, g_lo = g_at(t0, t0 > 0.0);
-  double hi = t0, g_hi = g_lo;
-  bool found = false;
+  std::size_t found = 0;
+  double prev_t = t0, prev_g = g_at(t0, t0 > 0.0);
   for (int i = 1; i <= n; ++i) {
-    hi = i == n ? t1 : t0 + (t1 - t0) * double(i) / n;
-    g_hi = g_at(hi, i == n && t1 < 1.0);
-    if ((g_lo < 0) != (g_hi < 0)) {
-      found = true;
-      break;
+    const double next_t = i == n ? t1 : t0 + (t1 - t0) * double(i) / n;
+    const double next_g = g_at(next_t, i == n && t1 < 1.0);
+    if ((prev_g < 0) != (next_g < 0)) {
+      if (found < capacity) out[found] = refine(a, b, len, prev_t, prev_g, next_t, next_g);
+      ++found;
+      if (!count_all && found >= capacity) return found;
     }
-    lo = hi;
-    g_lo = g_hi;
+    prev_t = next_t;
+    prev_g = next_g;
   }
-  if (!found) return std::nullopt;
+  return found;
+}
+
+Intersection ImplicitOracle::refine(const Point3& a, const Point3& b, double len, double lo,
+                                    double g_lo, double hi, double g_hi) const {
+  const Point3 d = b - a;
+  auto point_at = [&](double t) { return t == 1.0 ? b : a + t * d; };
   const bool inside_lo = g_lo < 0;
   // Illinois regula falsi with a bisection safeguard, on [lo, hi].
   const double target = 2.0 * tolerance_ / len;
-  int retained = 0;        // +1: lo retained last time(s), -1: hi retained
+  int retained = 0;  // +1: lo retained last time(s), -1: hi retained
   double width_before = hi - lo;
   int steps_since_check = 0;
   bool force_bisect = false;
@@ -198,7 +219,8 @@ std::optional<Intersection> ImplicitOracle::find_crossing(const Point3& a, const
   return r;
 }
 
-std::optional<Point3> ImplicitOracle::descend(const Point3& x0, double sign, double h) const {
+std::optional<std::pair<Point3, Point3>> ImplicitOracle::descend(const Point3& x0, double sign,
+                                                                 double h) const {
   Point3 x = x0;
   double fx = sign * f_(x);
   if (!(fx > 0)) return std::nullopt;
@@ -220,7 +242,7 @@ std::optional<Point3> ImplicitOracle::descend(const Point3& x0, double sign, dou
       const double fy = sign * f_(y);
       if (fy < 0) {
         const auto c = find_crossing(x, y);
-        if (c) return c->point;
+        if (c) return std::make_pair(c->point, y);
         return std::nullopt;
       }
       if (fy < fx) {
@@ -295,8 +317,10 @@ std::vector<InitialPoint> ImplicitOracle::initial_points(std::size_t n_hint) con
               if (cc[0] >= C || cc[1] >= C || cc[2] >= C) continue;
               const auto id = std::uint32_t(cell_id(cc[0], cc[1], cc[2]));
               active[id] = 1;
-              if (first == UINT32_MAX) first = id;
-              else cells.unite(first, id);
+              if (first == UINT32_MAX)
+                first = id;
+              else
+                cells.unite(first, id);
             }
         }
       }
@@ -340,12 +364,54 @@ std::vector<InitialPoint> ImplicitOracle::initial_points(std::size_t n_hint) con
       for (std::size_t e = 0; e < edges.size(); ++e)
         dist[e] = std::min(dist[e], squared_distance(mid[e], mid[c]));
     while (chosen.size() < std::min(n_hint, edges.size())) {
-      const std::size_t far = std::size_t(std::max_element(dist.begin(), dist.end()) - dist.begin());
+      const std::size_t far =
+          std::size_t(std::max_element(dist.begin(), dist.end()) - dist.begin());
       if (!(dist[far] > 0)) break;
       chosen.push_back(far);
       chosen_component.push_back(group_of_root[cells.find(edge_cell(edges[far]))]);
       for (std::size_t e = 0; e < edges.size(); ++e)
         dist[e] = std::min(dist[e], squared_distance(mid[e], mid[far]));
+    }
+  }
+  // At least min_points_per_component points per group (a lone seed often has no restricted
+  // facet around it, so the refiner would never see that component): FPS inside the group.
+  const std::size_t kmin = std::size_t(std::max(1, options_.min_points_per_component));
+  {
+    std::vector<std::size_t> per_group(std::size_t(groups), 0);
+    for (int g : chosen_component) ++per_group[std::size_t(g)];
+    std::vector<std::vector<std::size_t>> group_edges;
+    bool needed = false;
+    for (int g = 0; g < groups; ++g) needed = needed || per_group[std::size_t(g)] < kmin;
+    if (needed) {
+      group_edges.resize(std::size_t(groups));
+      for (std::size_t e = 0; e < edges.size(); ++e) {
+        const int g = group_of_root[cells.find(edge_cell(edges[e]))];
+        if (per_group[std::size_t(g)] < kmin) group_edges[std::size_t(g)].push_back(e);
+      }
+      for (int g = 0; g < groups; ++g) {
+        auto& ge = group_edges[std::size_t(g)];
+        if (ge.empty()) continue;
+        auto mid_of = [&](std::size_t e) {
+          const auto [a, b] = edge_ends(edges[e]);
+          return 0.5 * (a + b);
+        };
+        std::vector<double> dist(ge.size(), inf);
+        for (std::size_t c = 0; c < chosen.size(); ++c)
+          if (chosen_component[c] == g)
+            for (std::size_t m = 0; m < ge.size(); ++m)
+              dist[m] = std::min(dist[m], squared_distance(mid_of(ge[m]), mid_of(chosen[c])));
+        while (per_group[std::size_t(g)] < kmin) {
+          const std::size_t far =
+              std::size_t(std::max_element(dist.begin(), dist.end()) - dist.begin());
+          if (!(dist[far] > 0)) break;
+          chosen.push_back(ge[far]);
+          chosen_component.push_back(g);
+          ++per_group[std::size_t(g)];
+          const Point3 pf = mid_of(ge[far]);
+          for (std::size_t m = 0; m < ge.size(); ++m)
+            dist[m] = std::min(dist[m], squared_distance(mid_of(ge[m]), pf));
+        }
+      }
     }
   }
   for (std::size_t c = 0; c < chosen.size(); ++c) {
@@ -357,7 +423,7 @@ std::vector<InitialPoint> ImplicitOracle::initial_points(std::size_t n_hint) con
 
   // 4. Small components between grid nodes: descend from discrete extrema.
   if (options_.extremum_search) {
-    std::vector<Point3> extra;
+    std::vector<Point3> extra, extra_inner;
     std::size_t starts = 0;
     const std::size_t max_starts = 4096;
     for (std::size_t k = 0; k < M && starts < max_starts; ++k)
@@ -381,8 +447,9 @@ std::vector<InitialPoint> ImplicitOracle::initial_points(std::size_t n_hint) con
               }
           if (!extremum) continue;
           ++starts;
-          const auto p = descend(node_point(i, j, k), sg, h);
-          if (!p) continue;
+          const auto found = descend(node_point(i, j, k), sg, h);
+          if (!found) continue;
+          const Point3* p = &found->first;
           // Skip points in cells the grid already saw, and duplicates of earlier descents.
           const Point3 q = (1.0 / h) * (*p - origin);
           const std::size_t ci = std::min(C - 1, std::size_t(std::max(0.0, q.x)));
@@ -392,13 +459,43 @@ std::vector<InitialPoint> ImplicitOracle::initial_points(std::size_t n_hint) con
           bool dup = false;
           for (const Point3& e : extra)
             if (squared_distance(e, *p) < 0.25 * h * h) dup = true;
-          if (!dup) extra.push_back(*p);
+          if (!dup) {
+            extra.push_back(*p);
+            extra_inner.push_back(found->second);
+          }
         }
-    for (const Point3& p : extra) out.push_back({p, groups++});
+    // Each new component: its point plus the first crossings of rays from the inner point found
+    // by the descent in 14 directions (axes and diagonals), spread by FPS, up to kmin points.
+    for (std::size_t e = 0; e < extra.size(); ++e) {
+      const int g = groups++;
+      out.push_back({extra[e], g});
+      std::vector<Point3> hits;
+      for (int dx = -1; dx <= 1; ++dx)
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dz = -1; dz <= 1; ++dz) {
+            const int nz = (dx != 0) + (dy != 0) + (dz != 0);
+            if (nz != 1 && nz != 3) continue;
+            const Point3 dir =
+                (1.0 / std::sqrt(double(nz))) * Point3{double(dx), double(dy), double(dz)};
+            if (const auto x = find_crossing(extra_inner[e], extra_inner[e] + 2.0 * h * dir))
+              hits.push_back(x->point);
+          }
+      std::vector<double> dist(hits.size());
+      for (std::size_t m = 0; m < hits.size(); ++m) dist[m] = squared_distance(hits[m], extra[e]);
+      for (std::size_t added = 1; added < kmin && !hits.empty(); ++added) {
+        const std::size_t far =
+            std::size_t(std::max_element(dist.begin(), dist.end()) - dist.begin());
+        if (!(dist[far] > 0)) break;
+        out.push_back({hits[far], g});
+        for (std::size_t m = 0; m < hits.size(); ++m)
+          dist[m] = std::min(dist[m], squared_distance(hits[m], hits[far]));
+      }
+    }
   }
   if (out.empty())
-    throw InvalidInput("nothing to mesh: no point of the surface f = 0 found inside the bounding "
-                       "ball (f has one sign at every sample)");
+    throw InvalidInput(
+        "nothing to mesh: no point of the surface f = 0 found inside the bounding "
+        "ball (f has one sign at every sample)");
   return out;
 }
 

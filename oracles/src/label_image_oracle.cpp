@@ -31,12 +31,13 @@ LabelImageOracle::LabelImageOracle(LabelImage image, const LabelImageOptions& op
   if (d[0] == 0 || d[1] == 0 || d[2] == 0) throw InvalidInput("image: empty (a dimension is 0)");
   if (image_.labels.size() != d[0] * d[1] * d[2])
     throw InvalidInput("image: " + std::to_string(image_.labels.size()) + " labels for " +
-                       std::to_string(d[0]) + "x" + std::to_string(d[1]) + "x" + std::to_string(d[2]) +
-                       " voxels");
+                       std::to_string(d[0]) + "x" + std::to_string(d[1]) + "x" +
+                       std::to_string(d[2]) + " voxels");
   for (int i = 0; i < 3; ++i) {
     if (!(image_.spacing[std::size_t(i)] > 0) || !std::isfinite(image_.spacing[std::size_t(i)]))
       throw InvalidInput("image: voxel spacing must be finite and > 0");
-    if (!std::isfinite(image_.origin[std::size_t(i)])) throw InvalidInput("image: origin is not finite");
+    if (!std::isfinite(image_.origin[std::size_t(i)]))
+      throw InvalidInput("image: origin is not finite");
   }
   std::vector<char> seen(46341, 0);
   for (std::size_t n = 0; n < image_.labels.size(); ++n) {
@@ -69,15 +70,28 @@ int LabelImageOracle::label(const Point3& p) const {
 }
 
 std::optional<Intersection> LabelImageOracle::intersect(const Point3& a, const Point3& b) const {
+  Intersection r;
+  if (walk(a, b, &r, 1, false) == 0) return std::nullopt;
+  return r;
+}
+
+std::size_t LabelImageOracle::intersect_all(const Point3& a, const Point3& b, Intersection* out,
+                                            std::size_t capacity) const {
+  return walk(a, b, out, capacity, true);
+}
+
+std::size_t LabelImageOracle::walk(const Point3& a, const Point3& b, Intersection* out,
+                                   std::size_t capacity, bool count_all) const {
   // Voxel space: u = (p - origin) / spacing + 1/2, voxel i covers [i, i + 1).
   Point3 ua, du;
   for (std::size_t i = 0; i < 3; ++i) {
     ua[i] = (a[i] - image_.origin[i]) / image_.spacing[i] + 0.5;
     du[i] = (b[i] - a[i]) / image_.spacing[i];
   }
-  const Box3 vbox{{0, 0, 0}, {double(image_.dims[0]), double(image_.dims[1]), double(image_.dims[2])}};
+  const Box3 vbox{{0, 0, 0},
+                  {double(image_.dims[0]), double(image_.dims[1]), double(image_.dims[2])}};
   const auto span = clip_to_box(ua, ua + du, vbox, 0.0, 1.0);
-  if (!span) return std::nullopt;
+  if (!span) return 0;
   const double t0 = span->first, t1 = span->second;
   long v[3];
   int step[3];
@@ -105,41 +119,51 @@ std::optional<Intersection> LabelImageOracle::intersect(const Point3& a, const P
   auto voxel_label = [&]() {
     return int(image_.at(std::size_t(v[0]), std::size_t(v[1]), std::size_t(v[2])));
   };
-  auto make = [&](double t, int before, int after) {
-    Intersection r;
-    r.t = t;
-    r.point = t == 1.0 ? b : a + t * (b - a);
-    r.patch = pair_patch_id(before, after);
-    r.label_before = before;
-    r.label_after = after;
-    return r;
+  std::size_t found = 0;
+  // Records a crossing; true when the walk must stop.
+  auto record = [&](double t, int before, int after) {
+    if (found < capacity) {
+      Intersection& r = out[found];
+      r.t = t;
+      r.point = t == 1.0 ? b : a + t * (b - a);
+      r.patch = pair_patch_id(before, after);
+      r.label_before = before;
+      r.label_after = after;
+    }
+    ++found;
+    return !count_all && found >= capacity;
   };
   int current = t0 > 0 ? 0 : label(a);
   const int first = voxel_label();
   if (first != current) {
-    if (t0 > 0) return make(t0, current, first);
-    current = first;  // `a` on a face, rounding: trust the walk from here
+    if (t0 > 0) {
+      if (record(t0, current, first)) return found;
+    }
+    current = first;  // (when t0 == 0: `a` on a face, rounding; trust the walk from here)
   }
   for (;;) {
     const double t = std::min({tmax[0], tmax[1], tmax[2]});
     if (t > t1) {
       // Leaves the image (or ends) inside the current voxel.
-      if (t1 < 1.0 && current != 0) return make(t1, current, 0);
-      return std::nullopt;
+      if (t1 < 1.0 && current != 0) record(t1, current, 0);
+      return found;
     }
-    bool out = false;
+    bool out_of_image = false;
     for (std::size_t i = 0; i < 3; ++i)
       if (tmax[i] == t) {  // every tied axis at once (edge / corner crossing)
         v[i] += step[i];
         tmax[i] += tdelta[i];
-        if (v[i] < 0 || v[i] >= long(image_.dims[i])) out = true;
+        if (v[i] < 0 || v[i] >= long(image_.dims[i])) out_of_image = true;
       }
-    if (out) {
-      if (current != 0) return make(std::min(t, 1.0), current, 0);
-      return std::nullopt;
+    if (out_of_image) {
+      if (current != 0) record(std::min(t, 1.0), current, 0);
+      return found;
     }
     const int l = voxel_label();
-    if (l != current) return make(t, current, l);
+    if (l != current) {
+      if (record(t, current, l)) return found;
+      current = l;
+    }
   }
 }
 
@@ -156,12 +180,16 @@ std::vector<InitialPoint> LabelImageOracle::initial_points(std::size_t n_hint) c
   };
   std::uint32_t ncomp = 0;
   int seeds = 0;
-  std::vector<int> seed_of;  // label component -> its seed index, -1 for the outside
+  std::vector<int> seed_of;   // label component -> its seed index, -1 for the outside
+  std::vector<Point3> faces;  // up to kFaces boundary-face centres of the current component
+  constexpr std::size_t kFaces = 256;
+  const std::size_t kmin = std::size_t(std::max(1, options_.min_points_per_component));
   for (std::size_t s = 0; s < n; ++s) {
     if (comp[s] != UINT32_MAX) continue;
     const std::int32_t l = image_.labels[s];
     const std::uint32_t id = ncomp++;
     bool border = false;
+    faces.clear();
     queue.clear();
     queue.push_back(s);
     comp[s] = id;
@@ -172,18 +200,18 @@ std::vector<InitialPoint> LabelImageOracle::initial_points(std::size_t n_hint) c
       const std::size_t stride[3] = {1, d[0], d[0] * d[1]};
       for (std::size_t ax = 0; ax < 3; ++ax) {
         if (c[ax] == 0 || c[ax] + 1 == d[ax]) border = true;
-        if (c[ax] > 0) {
-          const std::size_t y = x - stride[ax];
-          if (comp[y] == UINT32_MAX && image_.labels[y] == l) {
-            comp[y] = id;
-            queue.push_back(y);
-          }
-        }
-        if (c[ax] + 1 < d[ax]) {
-          const std::size_t y = x + stride[ax];
-          if (comp[y] == UINT32_MAX && image_.labels[y] == l) {
-            comp[y] = id;
-            queue.push_back(y);
+        for (int side = -1; side <= 1; side += 2) {
+          const bool inside = side < 0 ? c[ax] > 0 : c[ax] + 1 < d[ax];
+          const std::size_t y = inside ? (side < 0 ? x - stride[ax] : x + stride[ax]) : 0;
+          if (inside && image_.labels[y] == l) {
+            if (comp[y] == UINT32_MAX) {
+              comp[y] = id;
+              queue.push_back(y);
+            }
+          } else if (faces.size() < kFaces) {  // a boundary face of the component
+            Point3 p = center(i, j, k);
+            p[ax] += 0.5 * double(side) * image_.spacing[ax];
+            faces.push_back(p);
           }
         }
       }
@@ -194,7 +222,20 @@ std::vector<InitialPoint> LabelImageOracle::initial_points(std::size_t n_hint) c
     const std::size_t i = s % d[0], j = (s / d[0]) % d[1], k = s / (d[0] * d[1]);
     Point3 p = center(i, j, k);
     p.z -= 0.5 * image_.spacing[2];
-    out.push_back({p, seeds++});
+    const int seed = seeds++;
+    out.push_back({p, seed});
+    // More points on this component's boundary (FPS over its first boundary faces): a lone seed
+    // may have no restricted facet around it.
+    std::vector<double> dist(faces.size());
+    for (std::size_t m = 0; m < faces.size(); ++m) dist[m] = squared_distance(faces[m], p);
+    for (std::size_t added = 1; added < kmin && !faces.empty(); ++added) {
+      const std::size_t far =
+          std::size_t(std::max_element(dist.begin(), dist.end()) - dist.begin());
+      if (!(dist[far] > 0)) break;
+      out.push_back({faces[far], seed});
+      for (std::size_t m = 0; m < faces.size(); ++m)
+        dist[m] = std::min(dist[m], squared_distance(faces[m], faces[far]));
+    }
   }
   // Extras: farthest-point sampling over a strided sample of boundary faces (lower faces along
   // each axis between different labels, plus the image border).
@@ -240,12 +281,15 @@ std::vector<InitialPoint> LabelImageOracle::initial_points(std::size_t n_hint) c
       if (pass == 0) continue;
       std::vector<double> dist(cand.size(), std::numeric_limits<double>::infinity());
       for (const auto& o : out)
-        for (std::size_t c = 0; c < cand.size(); ++c) dist[c] = std::min(dist[c], squared_distance(cand[c], o.point));
+        for (std::size_t c = 0; c < cand.size(); ++c)
+          dist[c] = std::min(dist[c], squared_distance(cand[c], o.point));
       while (out.size() < n_hint && !cand.empty()) {
-        const std::size_t far = std::size_t(std::max_element(dist.begin(), dist.end()) - dist.begin());
+        const std::size_t far =
+            std::size_t(std::max_element(dist.begin(), dist.end()) - dist.begin());
         if (!(dist[far] > 0)) break;
         out.push_back({cand[far], cand_comp[far]});
-        for (std::size_t c = 0; c < cand.size(); ++c) dist[c] = std::min(dist[c], squared_distance(cand[c], cand[far]));
+        for (std::size_t c = 0; c < cand.size(); ++c)
+          dist[c] = std::min(dist[c], squared_distance(cand[c], cand[far]));
       }
     }
   }

@@ -28,6 +28,14 @@ std::optional<Intersection> Oracle::intersect_ray(const Point3& a, const Point3&
   return intersect(a, exit);
 }
 
+std::size_t Oracle::intersect_all(const Point3& a, const Point3& b, Intersection* out,
+                                  std::size_t capacity) const {
+  const auto x = intersect(a, b);
+  if (!x) return 0;
+  if (capacity > 0) out[0] = *x;
+  return 1;
+}
+
 std::optional<Point3> Oracle::normal(const Point3& p) const {
   auto g = gradient(p);
   if (!g) return std::nullopt;
@@ -51,7 +59,7 @@ std::pair<int, int> patch_labels(int patch) {
 }
 
 std::optional<std::pair<double, double>> clip_to_box(const Point3& a, const Point3& b,
-                                                      const Box3& box, double tmin, double tmax) {
+                                                     const Box3& box, double tmin, double tmax) {
   const Point3 d = b - a;
   for (int i = 0; i < 3; ++i) {
     if (d[i] == 0.0) {
@@ -69,7 +77,7 @@ std::optional<std::pair<double, double>> clip_to_box(const Point3& a, const Poin
 }
 
 std::optional<std::pair<double, double>> clip_to_ball(const Point3& a, const Point3& b,
-                                                       const Sphere3& s, double tmin, double tmax) {
+                                                      const Sphere3& s, double tmin, double tmax) {
   // |a - c + t d|^2 = r^2  <=>  A t^2 + 2 B t + C = 0.
   const Point3 d = b - a, e = a - s.center;
   const double A = dot(d, d), B = dot(e, d), C = dot(e, e) - s.radius * s.radius;

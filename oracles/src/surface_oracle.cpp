@@ -64,19 +64,22 @@ void SurfaceOracle::validate_and_index() {
     throw InvalidInput("surface: " + std::to_string(surface_.patches.size()) + " patch ids for " +
                        std::to_string(T.size()) + " triangles");
   for (std::size_t v = 0; v < V.size(); ++v)
-    if (!is_finite(V[v])) throw InvalidInput("surface: vertex " + std::to_string(v) + " has a non-finite coordinate");
+    if (!is_finite(V[v]))
+      throw InvalidInput("surface: vertex " + std::to_string(v) + " has a non-finite coordinate");
   for (std::size_t t = 0; t < T.size(); ++t) {
     const auto& tri = T[t];
     for (Index v : tri)
       if (v >= V.size())
         throw InvalidInput("surface: triangle " + std::to_string(t) + " has vertex index " +
-                           std::to_string(v) + " out of range (" + std::to_string(V.size()) + " vertices)");
+                           std::to_string(v) + " out of range (" + std::to_string(V.size()) +
+                           " vertices)");
     if (tri[0] == tri[1] || tri[1] == tri[2] || tri[0] == tri[2])
-      throw InvalidInput("surface: triangle " + std::to_string(t) + " is degenerate (repeated vertex)");
+      throw InvalidInput("surface: triangle " + std::to_string(t) +
+                         " is degenerate (repeated vertex)");
     if (kernel::coplanar_orient(V[tri[0]], V[tri[1]], V[tri[2]]) == Sign::ZERO)
-      throw InvalidInput("surface: triangle " + std::to_string(t) + " is degenerate (collinear vertices " +
-                         std::to_string(tri[0]) + ", " + std::to_string(tri[1]) + ", " +
-                         std::to_string(tri[2]) + ")");
+      throw InvalidInput("surface: triangle " + std::to_string(t) +
+                         " is degenerate (collinear vertices " + std::to_string(tri[0]) + ", " +
+                         std::to_string(tri[1]) + ", " + std::to_string(tri[2]) + ")");
   }
   // Edges: every undirected edge in exactly two triangles, run in opposite directions.
   std::vector<HalfEdge> he;
@@ -104,18 +107,66 @@ void SurfaceOracle::validate_and_index() {
                          " (only in triangle " + std::to_string(he[i].tri) + ")");
     if (n > 2) {
       std::string list;
-      for (std::size_t k = i; k < j && k < i + 6; ++k) list += (k > i ? ", " : "") + std::to_string(he[k].tri);
-      throw InvalidInput("surface: non-manifold edge " + edge_name(he[i].lo, he[i].hi) + " shared by " +
-                         std::to_string(n) + " triangles (" + list + (n > 6 ? ", ..." : "") + ")");
+      for (std::size_t k = i; k < j && k < i + 6; ++k)
+        list += (k > i ? ", " : "") + std::to_string(he[k].tri);
+      throw InvalidInput("surface: non-manifold edge " + edge_name(he[i].lo, he[i].hi) +
+                         " shared by " + std::to_string(n) + " triangles (" + list +
+                         (n > 6 ? ", ..." : "") + ")");
     }
     if (he[i].forward == he[i + 1].forward)
-      throw InvalidInput("surface: inconsistent orientation at edge " + edge_name(he[i].lo, he[i].hi) +
-                         " between triangles " + std::to_string(he[i].tri) + " and " +
-                         std::to_string(he[i + 1].tri));
+      throw InvalidInput("surface: inconsistent orientation at edge " +
+                         edge_name(he[i].lo, he[i].hi) + " between triangles " +
+                         std::to_string(he[i].tri) + " and " + std::to_string(he[i + 1].tri));
     const Index a = find(he[i].tri), b = find(he[i + 1].tri);
     if (a != b) parent[std::max(a, b)] = std::min(a, b);
     i = j;
   }
+  // Non-manifold vertices: with manifold, consistently oriented edges, the triangles around a
+  // vertex form cycles (fans); more than one fan means the surface is pinched there. Walk the
+  // fan from one incident triangle: across the edge {v, prev} lies the triangle holding the
+  // directed edge v -> prev.
+  {
+    struct Directed {
+      Index from, to, tri;
+    };
+    std::vector<Directed> de;
+    de.reserve(3 * T.size());
+    for (std::size_t t = 0; t < T.size(); ++t)
+      for (int k = 0; k < 3; ++k)
+        de.push_back({T[t][std::size_t(k)], T[t][std::size_t((k + 1) % 3)], Index(t)});
+    std::sort(de.begin(), de.end(), [](const Directed& x, const Directed& y) {
+      return x.from != y.from ? x.from < y.from : x.to < y.to;
+    });
+    auto tri_with = [&](Index from, Index to) {
+      const auto it = std::lower_bound(de.begin(), de.end(), Directed{from, to, 0},
+                                       [](const Directed& x, const Directed& y) {
+                                         return x.from != y.from ? x.from < y.from : x.to < y.to;
+                                       });
+      TESSERA_ASSERT(it != de.end() && it->from == from && it->to == to);
+      return it->tri;
+    };
+    // Degree of every vertex = number of directed edges leaving it.
+    for (std::size_t i = 0; i < de.size();) {
+      std::size_t j = i;
+      while (j < de.size() && de[j].from == de[i].from) ++j;
+      const Index v = de[i].from;
+      const std::size_t degree = j - i;
+      Index t = de[i].tri;
+      std::size_t steps = 0;
+      do {
+        const auto& tri = T[t];
+        const int pos = tri[0] == v ? 0 : (tri[1] == v ? 1 : 2);
+        const Index prev = tri[std::size_t((pos + 2) % 3)];
+        t = tri_with(v, prev);
+        ++steps;
+      } while (t != de[i].tri && steps <= degree);
+      if (steps != degree)
+        throw InvalidInput("surface: non-manifold vertex " + std::to_string(v) +
+                           " (its triangles form several fans; the surface is pinched there)");
+      i = j;
+    }
+  }
+
   // Components in order of their first triangle, and their orientation from the volume sign.
   component_.assign(T.size(), -1);
   std::vector<int> comp_of_root(T.size(), -1);
@@ -132,7 +183,8 @@ void SurfaceOracle::validate_and_index() {
     volume[std::size_t(component_[t])] += dot(a, cross(b, c));
   }
   orientation_.assign(std::size_t(n_components_), 1);
-  for (int c = 0; c < n_components_; ++c) orientation_[std::size_t(c)] = volume[std::size_t(c)] < 0 ? -1 : 1;
+  for (int c = 0; c < n_components_; ++c)
+    orientation_[std::size_t(c)] = volume[std::size_t(c)] < 0 ? -1 : 1;
 
   // Bounding box and sphere of the used vertices; the tree.
   std::vector<Box3> boxes(T.size());
@@ -153,7 +205,8 @@ void SurfaceOracle::validate_and_index() {
   const double diag = distance(box_.lo, box_.hi);
   sphere_ = {0.5 * (box_.lo + box_.hi), 0.5 * diag * (1 + 1e-12)};
   double scale = diag;
-  for (std::size_t i = 0; i < 3; ++i) scale = std::max({scale, std::abs(box_.lo[i]), std::abs(box_.hi[i])});
+  for (std::size_t i = 0; i < 3; ++i)
+    scale = std::max({scale, std::abs(box_.lo[i]), std::abs(box_.hi[i])});
   far_ = 4.0 * diag + 1.0;
   // Boxes are enlarged far beyond the rounding error of the slab test (~1e-15 relative).
   tree_.build(boxes, 1e-9 * scale);
@@ -187,10 +240,9 @@ void SurfaceOracle::check_self_intersections() const {
         meet = triangles_meet(V[ti[0]], V[ti[1]], V[ti[2]], V[tj[0]], V[tj[1]], V[tj[2]]);
       } else if (shared == 1) {
         const Point3& v = V[ti[std::size_t(si[0])]];
-        meet = triangles_meet_beyond_vertex(v, V[ti[std::size_t((si[0] + 1) % 3)]],
-                                            V[ti[std::size_t((si[0] + 2) % 3)]],
-                                            V[tj[std::size_t((sj[0] + 1) % 3)]],
-                                            V[tj[std::size_t((sj[0] + 2) % 3)]]);
+        meet = triangles_meet_beyond_vertex(
+            v, V[ti[std::size_t((si[0] + 1) % 3)]], V[ti[std::size_t((si[0] + 2) % 3)]],
+            V[tj[std::size_t((sj[0] + 1) % 3)]], V[tj[std::size_t((sj[0] + 2) % 3)]]);
       } else if (shared == 2) {
         const int oi = 3 - si[0] - si[1], oj = 3 - sj[0] - sj[1];
         meet = triangles_overlap_beyond_edge(V[ti[std::size_t(si[0])]], V[ti[std::size_t(si[1])]],
@@ -214,7 +266,10 @@ int SurfaceOracle::winding(const Point3& p) const {
   const auto& V = surface_.vertices;
   const auto& T = surface_.triangles;
   for (std::uint64_t attempt = 0;; ++attempt) {
-    const Point3 q = p + far_ * ray_direction(attempt * 7919u + 17u);
+    const Point3 dir = attempt == 0 && options_.first_ray_direction
+                           ? (1.0 / norm(*options_.first_ray_direction)) * *options_.first_ray_direction
+                           : ray_direction(attempt * 7919u + 17u);
+    const Point3 q = p + far_ * dir;
     int w = 0;
     bool degenerate = false;
     double tmax = 1.0;
@@ -290,6 +345,87 @@ std::optional<Intersection> SurfaceOracle::intersect(const Point3& a, const Poin
   return r;
 }
 
+std::size_t SurfaceOracle::intersect_all(const Point3& a, const Point3& b, Intersection* out,
+                                         std::size_t capacity) const {
+  if (a == b) return 0;
+  const auto& V = surface_.vertices;
+  const auto& T = surface_.triangles;
+  const Point3 d = b - a;
+  // Each contact is keyed by the feature it goes through, decided exactly, so that a contact at
+  // an edge or a vertex shared by several triangles counts once: (tri, NONE) for a proper
+  // crossing, (u, v) for the edge uv, (v, v) for the vertex v, (NONE, 0 / 1) for the end a / b.
+  struct Hit {
+    double t;
+    Index tri, k1, k2;
+  };
+  constexpr std::size_t kMax = 64;
+  Hit hits[kMax];
+  std::size_t n = 0, overflow = 0;
+  double tmax = 1.0;
+  tree_.query_segment(a, b, tmax, [&](Index tri) {
+    const Index i0 = T[tri][0], i1 = T[tri][1], i2 = T[tri][2];
+    const Point3 &p = V[i0], &q = V[i1], &r = V[i2];
+    const Sign s1 = orient3d(p, q, r, a), s2 = orient3d(p, q, r, b);
+    if (s1 == s2) return true;  // same side, or coplanar (not reported)
+    Hit h{0.0, tri, NONE, NONE};
+    if (s1 == Sign::ZERO || s2 == Sign::ZERO) {
+      if (!coplanar_point_in_triangle(s1 == Sign::ZERO ? a : b, p, q, r)) return true;
+      h.t = s1 == Sign::ZERO ? 0.0 : 1.0;
+      h.k1 = NONE;
+      h.k2 = s1 == Sign::ZERO ? 0 : 1;
+    } else {
+      const Sign o[3] = {orient3d(a, b, p, q), orient3d(a, b, q, r), orient3d(a, b, r, p)};
+      const bool pos = o[0] == Sign::POSITIVE || o[1] == Sign::POSITIVE || o[2] == Sign::POSITIVE;
+      const bool neg = o[0] == Sign::NEGATIVE || o[1] == Sign::NEGATIVE || o[2] == Sign::NEGATIVE;
+      if (pos && neg) return true;
+      const Index ev[3][2] = {{i0, i1}, {i1, i2}, {i2, i0}};
+      int zeros = 0, last = -1;
+      for (int k = 0; k < 3; ++k)
+        if (o[k] == Sign::ZERO) {
+          ++zeros;
+          last = k;
+        }
+      if (zeros == 0) {
+        h.k1 = tri;
+      } else if (zeros == 1) {
+        h.k1 = std::min(ev[last][0], ev[last][1]);
+        h.k2 = std::max(ev[last][0], ev[last][1]);
+      } else {
+        // Two edges through the contact: their common vertex.
+        const int e0 = o[0] == Sign::ZERO ? 0 : 1;
+        const int e1 = o[2] == Sign::ZERO ? 2 : 1;
+        const Index v = (e0 == 0 && e1 == 1) ? i1 : ((e0 == 1 && e1 == 2) ? i2 : i0);
+        h.k1 = h.k2 = v;
+      }
+      const Point3 nrm = cross(q - p, r - p);
+      const double den = dot(nrm, d);
+      h.t = std::clamp(den != 0.0 ? dot(nrm, p - a) / den : 0.0, 0.0, 1.0);
+    }
+    for (std::size_t k = 0; k < n; ++k)
+      if (hits[k].k1 == h.k1 && hits[k].k2 == h.k2) return true;  // same contact
+    if (n < kMax)
+      hits[n++] = h;
+    else
+      ++overflow;
+    return true;
+  });
+  std::sort(hits, hits + n, [](const Hit& x, const Hit& y) { return x.t < y.t; });
+  const std::size_t written = std::min(n, capacity);
+  int before = written > 0 ? winding(a) : 0;
+  for (std::size_t k = 0; k < written; ++k) {
+    Intersection& r = out[k];
+    r.t = hits[k].t;
+    r.point = r.t == 1.0 ? b : a + r.t * d;
+    r.primitive = hits[k].tri;
+    r.patch = surface_.patches.empty() ? component_[r.primitive] : surface_.patches[r.primitive];
+    r.label_before = before;
+    const double next = k + 1 < n ? hits[k + 1].t : 1.0;
+    r.label_after = next > r.t ? winding(a + (0.5 * (r.t + next)) * d) : before;
+    before = r.label_after;
+  }
+  return n + overflow;
+}
+
 std::vector<InitialPoint> SurfaceOracle::initial_points(std::size_t n_hint) const {
   const auto& V = surface_.vertices;
   const auto& T = surface_.triangles;
@@ -312,6 +448,24 @@ std::vector<InitialPoint> SurfaceOracle::initial_points(std::size_t n_hint) cons
   for (Index c : chosen)
     for (std::size_t v = 0; v < V.size(); ++v)
       if (dist[v] >= 0) dist[v] = std::min(dist[v], squared_distance(V[v], V[c]));
+  // First at least min_points_per_component per component (FPS inside it: a lone seed may have
+  // no restricted facet around it), then FPS over everything up to n_hint.
+  const std::size_t kmin = std::size_t(std::max(1, options_.min_points_per_component));
+  for (int c = 0; c < n_components_; ++c) {
+    std::vector<double> dc(V.size(), -1.0);
+    for (std::size_t v = 0; v < V.size(); ++v)
+      if (vcomp[v] == c) dc[v] = dist[v];
+    for (std::size_t added = 1; added < kmin; ++added) {
+      const std::size_t far = std::size_t(std::max_element(dc.begin(), dc.end()) - dc.begin());
+      if (!(dc[far] > 0)) break;
+      chosen.push_back(Index(far));
+      for (std::size_t v = 0; v < V.size(); ++v) {
+        const double dd = squared_distance(V[v], V[far]);
+        if (dist[v] >= 0) dist[v] = std::min(dist[v], dd);
+        if (dc[v] >= 0) dc[v] = std::min(dc[v], dd);
+      }
+    }
+  }
   while (chosen.size() < n_hint) {
     const std::size_t far = std::size_t(std::max_element(dist.begin(), dist.end()) - dist.begin());
     if (!(dist[far] > 0)) break;

@@ -63,7 +63,8 @@ bool mixed(Sign a, Sign b, Sign c) {
 
 }  // namespace
 
-bool coplanar_point_in_triangle(const Point3& p, const Point3& a, const Point3& b, const Point3& c) {
+bool coplanar_point_in_triangle(const Point3& p, const Point3& a, const Point3& b,
+                                const Point3& c) {
   return !mixed(coplanar_orient(a, b, p), coplanar_orient(b, c, p), coplanar_orient(c, a, p));
 }
 
@@ -84,7 +85,8 @@ bool coplanar_segments_meet(const Point3& p, const Point3& q, const Point3& r, c
 namespace {
 
 /// Exact: do the bounding boxes of the closed segment pq and the triangle abc miss each other?
-bool boxes_miss(const Point3& p, const Point3& q, const Point3& a, const Point3& b, const Point3& c) {
+bool boxes_miss(const Point3& p, const Point3& q, const Point3& a, const Point3& b,
+                const Point3& c) {
   for (std::size_t i = 0; i < 3; ++i) {
     if (std::max(p[i], q[i]) < std::min({a[i], b[i], c[i]})) return true;
     if (std::min(p[i], q[i]) > std::max({a[i], b[i], c[i]})) return true;
@@ -107,9 +109,11 @@ SegmentTriangle classify(const Point3& p, const Point3& q, Sign s1, Sign s2, con
                                                           : SegmentTriangle::Disjoint;
   if (s1 == s2) return SegmentTriangle::Disjoint;
   if (s1 == Sign::ZERO)
-    return coplanar_point_in_triangle(p, a, b, c) ? SegmentTriangle::Touch : SegmentTriangle::Disjoint;
+    return coplanar_point_in_triangle(p, a, b, c) ? SegmentTriangle::Touch
+                                                  : SegmentTriangle::Disjoint;
   if (s2 == Sign::ZERO)
-    return coplanar_point_in_triangle(q, a, b, c) ? SegmentTriangle::Touch : SegmentTriangle::Disjoint;
+    return coplanar_point_in_triangle(q, a, b, c) ? SegmentTriangle::Touch
+                                                  : SegmentTriangle::Disjoint;
   // pq crosses the plane at one interior point: where does its line pass w.r.t. the edges?
   const Sign o1 = orient3d(p, q, a, b), o2 = orient3d(p, q, b, c), o3 = orient3d(p, q, c, a);
   if (mixed(o1, o2, o3)) return SegmentTriangle::Disjoint;
@@ -119,8 +123,8 @@ SegmentTriangle classify(const Point3& p, const Point3& q, Sign s1, Sign s2, con
 
 }  // namespace
 
-SegmentTriangle segment_triangle(const Point3& p, const Point3& q, const Point3& a,
-                                 const Point3& b, const Point3& c) {
+SegmentTriangle segment_triangle(const Point3& p, const Point3& q, const Point3& a, const Point3& b,
+                                 const Point3& c) {
   if (boxes_miss(p, q, a, b, c)) return SegmentTriangle::Disjoint;
   return classify(p, q, orient3d(a, b, c, p), orient3d(a, b, c, q), a, b, c);
 }

@@ -43,7 +43,6 @@ struct CellItem {
   double key;  // circumradius^2
   Index cell;
   std::uint32_t stamp;
-  bool operator<(const CellItem& o) const { return key < o.key; }
 };
 
 // Collects the cells one insertion destroys and creates.
@@ -56,6 +55,44 @@ class Collector : public delaunay::Triangulation3Observer {
   void cells_created(std::span<const Index> cells) override {
     created.insert(created.end(), cells.begin(), cells.end());
   }
+};
+
+// Approximate max-priority queue of bad cells: buckets by quarter octaves of the key (the
+// squared circumradius), LIFO inside a bucket. O(1) push and amortized O(1) pop; cells are
+// refined largest first up to a factor 2^(1/4) in r^2, which is all the ordering the size-driven
+// refinement needs (a binary heap of all bad cells cost a quarter of the volume phase).
+class CellQueue {
+ public:
+  CellQueue() : buckets_(kBuckets) {}
+  void push(const CellItem& it) {
+    const int b = bucket(it.key);
+    buckets_[b].push_back(it);
+    top_ = std::max(top_, b);
+    ++size_;
+  }
+  bool empty() const { return size_ == 0; }
+  std::size_t size() const { return size_; }
+  CellItem pop() {
+    while (buckets_[top_].empty()) --top_;
+    const CellItem it = buckets_[top_].back();
+    buckets_[top_].pop_back();
+    --size_;
+    return it;
+  }
+
+ private:
+  static constexpr int kBuckets = 4 * 2100;
+  static int bucket(double key) {
+    if (!(key > 0)) return 0;
+    if (!std::isfinite(key)) return kBuckets - 1;
+    int e = 0;
+    const double m = std::frexp(key, &e);  // key = m 2^e, m in [0.5, 1)
+    const int b = 4 * (e + 1075) + int((m - 0.5) * 8.0);
+    return std::clamp(b, 0, kBuckets - 1);
+  }
+  std::vector<std::vector<CellItem>> buckets_;
+  int top_ = 0;
+  std::size_t size_ = 0;
 };
 
 class Refiner {
@@ -86,7 +123,7 @@ class Refiner {
   std::vector<Index>& destroyed_ = collector_.destroyed;
   std::vector<Index>& created_ = collector_.created;
   std::priority_queue<FacetItem> facet_queue_;
-  std::priority_queue<CellItem> cell_queue_;
+  CellQueue cell_queue_;
   std::vector<Index> dirty_vertices_;
   std::vector<char> dirty_flag_;
   std::vector<Index> bfs_, visited_;
@@ -207,8 +244,8 @@ void Refiner::refine_cell(Index c) {
         }
       }
       const Index n = dt_.neighbor(x, k);
-      if (visit_mark_[n] == visit_round_ || dt_.is_infinite_cell(n)) continue;
-      visit_mark_[n] = visit_round_;
+      if (visit_mark_[n] == visit_round_) continue;
+      visit_mark_[n] = visit_round_;  // infinite cells have circumradius2 = -inf: never entered
       if (squared_distance(p, rc_.circumcenter(n)) < rc_.circumradius2(n)) bfs_.push_back(n);
     }
   }
@@ -313,9 +350,9 @@ MeshResult Refiner::run() {
       continue;
     }
     if (!cell_queue_.empty()) {
+      if (res.seconds_surface == 0) res.seconds_surface = seconds_since(t0_);
       phase = "volume";
-      const CellItem it = cell_queue_.top();
-      cell_queue_.pop();
+      const CellItem it = cell_queue_.pop();
       if (!dt_.is_cell_alive(it.cell) || rc_.stamp(it.cell) != it.stamp) continue;
       refine_cell(it.cell);
       continue;
@@ -324,12 +361,15 @@ MeshResult Refiner::run() {
   }
   res.status = status_;
   res.seconds_refine = seconds_since(t0_);
+  if (res.seconds_surface == 0) res.seconds_surface = res.seconds_refine;
 
   const auto t1 = Clock::now();
   res.surface = detail::extract_surface(dt_, rc_, &res.surface_balls);
-  res.surface_stats = surface_topology(res.surface);
-  res.surface_stats.max_center_distance = detail::max_center_distance(dt_, rc_);
-  res.surface_stats.max_surface_distance = detail::max_surface_distance(res.surface, oracle_);
+  if (opt_.measure) {
+    res.surface_stats = surface_topology(res.surface);
+    res.surface_stats.max_center_distance = detail::max_center_distance(dt_, rc_);
+    res.surface_stats.max_surface_distance = detail::max_surface_distance(res.surface, oracle_);
+  }
   if (!opt_.surface_only) res.volume = detail::extract_volume(dt_, rc_, res.volume_measure);
   if (opt_.validate) {
     delaunay::Triangulation3Report report;

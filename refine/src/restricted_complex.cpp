@@ -33,8 +33,13 @@ Point3 triangle_circumcenter(const Point3& a, const Point3& b, const Point3& c) 
 // ---- the complex ----------------------------------------------------------------------------------
 
 namespace {
-// Local vertices of facet k of a cell (any order; orientation is handled at extraction).
-constexpr int kFacetVertex[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};
+// Local vertices of facet k of a cell seen from outside the cell: delaunay::FACET_VERTEX (normal
+// into the cell, anatomy.h) reversed.
+constexpr int kFacetVertex[4][3] = {
+    {delaunay::FACET_VERTEX[0][0], delaunay::FACET_VERTEX[0][2], delaunay::FACET_VERTEX[0][1]},
+    {delaunay::FACET_VERTEX[1][0], delaunay::FACET_VERTEX[1][2], delaunay::FACET_VERTEX[1][1]},
+    {delaunay::FACET_VERTEX[2][0], delaunay::FACET_VERTEX[2][2], delaunay::FACET_VERTEX[2][1]},
+    {delaunay::FACET_VERTEX[3][0], delaunay::FACET_VERTEX[3][2], delaunay::FACET_VERTEX[3][1]}};
 }  // namespace
 
 RestrictedComplex::RestrictedComplex(const delaunay::Triangulation3& dt,
@@ -61,8 +66,7 @@ const std::vector<Index>& RestrictedComplex::vertex_facets(Index v) const {
 void RestrictedComplex::grow_cells(std::size_t n) {
   if (n <= label_.size()) return;
   const std::size_t m = std::max(n, 2 * label_.size());
-  cc_.resize(m);
-  r2_.resize(m, 0.0);
+  ball_.resize(m);
   label_.resize(m, 0);
   stamp_.resize(m, 0);
   round_.resize(m, 0);
@@ -77,19 +81,21 @@ void RestrictedComplex::evaluate_cell(Index c) {
   if (dt_.is_infinite_cell(c)) {
     far_[c] = 1;
     label_[c] = 0;
-    r2_[c] = std::numeric_limits<double>::infinity();
+    ball_[c].r2 = -std::numeric_limits<double>::infinity();
     return;
   }
   const Index v0 = dt_.vertex(c, 0), v1 = dt_.vertex(c, 1), v2 = dt_.vertex(c, 2), v3 = dt_.vertex(c, 3);
   const Point3& p0 = dt_.point(v0);
-  const kernel::Sphere3 s = kernel::circumsphere(p0, dt_.point(v1), dt_.point(v2), dt_.point(v3));
-  cc_[c] = s.center;
-  r2_[c] = s.squared_radius;
+  // Plain double: labels and conflict tests tolerate its error; the surface ball centres do not
+  // depend on it beyond the choice of the segment (see evaluate_facet).
+  Ball& b = ball_[c];
+  b.center = tetrahedron_circumcenter(p0, dt_.point(v1), dt_.point(v2), dt_.point(v3));
+  b.r2 = squared_distance(b.center, p0);
   const bool far = vertex_kind(v0) == VertexKind::Far || vertex_kind(v1) == VertexKind::Far ||
                    vertex_kind(v2) == VertexKind::Far || vertex_kind(v3) == VertexKind::Far;
   far_[c] = far ? 1 : 0;
   // A circumcenter that is not finite (a numerically flat cell) is treated as outside.
-  label_[c] = (far || !is_finite(cc_[c])) ? 0 : oracle_.label(cc_[c]);
+  label_[c] = (far || !is_finite(b.center)) ? 0 : oracle_.label(b.center);
 }
 
 void RestrictedComplex::evaluate_facet(Index c, int k, ComplexChanges& changes) {
@@ -98,8 +104,19 @@ void RestrictedComplex::evaluate_facet(Index c, int k, ComplexChanges& changes) 
   // Start the dual segment in the cell of larger label so that the crossing does not depend on
   // which side the facet is evaluated from.
   const bool from_c = label_[c] > label_[n];
-  const Point3& a = from_c ? cc_[c] : cc_[n];
-  const Point3& b = from_c ? cc_[n] : cc_[c];
+  Index fv[3];
+  for (int i = 0; i < 3; ++i) fv[i] = dt_.vertex(c, kFacetVertex[k][i]);
+  const Point3 &p = dt_.point(fv[0]), &q = dt_.point(fv[1]), &r = dt_.point(fv[2]);
+  // The dual edge, projected onto the facet's Voronoi line (robust triangle circumcenter and
+  // normal), so that c_f is equidistant from the facet's vertices even when a cell circumcenter
+  // is ill-conditioned (slivers, cells reaching the far points).
+  const Point3 tc = kernel::circumcenter(p, q, r);
+  const Point3 nrm = cross(q - p, r - p);
+  const double inv = 1.0 / squared_norm(nrm);
+  const Point3& ca = from_c ? ball_[c].center : ball_[n].center;
+  const Point3& cb = from_c ? ball_[n].center : ball_[c].center;
+  const Point3 a = tc + (dot(ca - tc, nrm) * inv) * nrm;
+  const Point3 b = tc + (dot(cb - tc, nrm) * inv) * nrm;
   const auto hit = oracle_.intersect(a, b);
   if (!hit) {
     ++missed_;
@@ -114,7 +131,7 @@ void RestrictedComplex::evaluate_facet(Index c, int k, ComplexChanges& changes) 
     facets_.emplace_back();
   }
   SurfaceFacet& f = facets_[id];
-  for (int i = 0; i < 3; ++i) f.v[i] = dt_.vertex(c, kFacetVertex[k][i]);
+  for (int i = 0; i < 3; ++i) f.v[i] = fv[i];
   f.cell = {c, n};
   const int m = delaunay::facet_index(dt_.mirror_facet(delaunay::facet_name(c, k)));
   f.index = {std::uint8_t(k), std::uint8_t(m)};
@@ -242,9 +259,9 @@ bool RestrictedComplex::validate(std::string& message) const {
         v[k] = dt_.vertex(c, k);
         far = far || vertex_kind(v[k]) == VertexKind::Far;
       }
-      const Point3 cc =
-          kernel::circumcenter(dt_.point(v[0]), dt_.point(v[1]), dt_.point(v[2]), dt_.point(v[3]));
-      if (!(cc == cc_[c]) && is_finite(cc)) return fail("stale circumcenter of cell " + std::to_string(c));
+      const Point3 cc = tetrahedron_circumcenter(dt_.point(v[0]), dt_.point(v[1]), dt_.point(v[2]),
+                                                 dt_.point(v[3]));
+      if (!(cc == ball_[c].center) && is_finite(cc)) return fail("stale circumcenter of cell " + std::to_string(c));
       const int lab = (far || !is_finite(cc)) ? 0 : oracle_.label(cc);
       if (lab != label_[c]) return fail("stale label of cell " + std::to_string(c));
     } else if (label_[c] != 0) {

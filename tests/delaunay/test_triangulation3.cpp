@@ -82,7 +82,7 @@ TEST_CASE("triangulation3: gaussian clusters and sphere points") {
 }
 
 TEST_CASE("triangulation3: integer grids (cospherical everywhere)") {
-  const std::size_t m = scale() >= 1 ? 20 : 8;
+  const std::size_t m = scale() >= 1 ? 40 : 10;
   const auto pts = random_points3(m * m * m, Distribution::grid, 0);
   Triangulation3 t;
   t.insert(pts);
@@ -317,4 +317,19 @@ TEST_CASE("triangulation3: observer reports destroyed then created cells") {
     if (t.is_cell_alive(c)) now.insert(c);
   CHECK(now == rec.alive);
   check_valid(t);
+}
+
+TEST_CASE("triangulation3: a point whose cavity is the whole triangulation (large star)") {
+  // Points on a sphere, then its centre: every cell is in conflict, the star has one cell per
+  // hull facet (far more boundary vertices than the small local-id table holds).
+  const auto sphere = random_points3(scaled(3000), Distribution::sphere, 61);
+  Triangulation3 t;
+  t.insert(sphere);
+  InsertOutcome o;
+  const Index c = t.insert(Point3{0, 0, 0}, NONE, &o);
+  CHECK(o == InsertOutcome::inserted);
+  check_valid(t);
+  std::vector<Index> nb;
+  t.adjacent_vertices(c, nb);
+  CHECK(nb.size() == t.number_of_vertices() - 1);  // the centre sees every sphere point
 }

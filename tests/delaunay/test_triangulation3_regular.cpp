@@ -190,3 +190,67 @@ TEST_CASE("triangulation3 filters: certified signs equal the exact predicates") 
   }
   CHECK(decided > total / 2);
 }
+
+TEST_CASE("triangulation3 filters: small-integer exact path and perturbation match the kernel") {
+  std::mt19937_64 rng(7);
+  std::uniform_int_distribution<int> gi(-2, 2);
+  int perturbed = 0;
+  for (int it = 0; it < 100000; ++it) {
+    Point3 p[5];
+    for (auto& q : p) q = {double(gi(rng)), double(gi(rng)), double(gi(rng))};
+    bool ok = false;
+    const Sign o = tessera::delaunay::detail::orient3d_small_integer(p[0], p[1], p[2], p[3], ok);
+    REQUIRE(ok);
+    REQUIRE(o == kernel::orient3d(p[0], p[1], p[2], p[3]));
+    if (o == Sign::NEGATIVE) std::swap(p[0], p[1]);
+    if (o == Sign::ZERO) continue;
+    bool distinct = true;
+    for (int i = 0; i < 4; ++i) distinct &= !(p[i] == p[4]);
+    if (!distinct) continue;
+    const Sign s = tessera::delaunay::detail::insphere_small_integer(p[0], p[1], p[2], p[3], p[4], ok);
+    REQUIRE(s == kernel::insphere(p[0], p[1], p[2], p[3], p[4]));
+    if (s != Sign::ZERO) continue;
+    ++perturbed;
+    const Sign y = tessera::delaunay::detail::insphere_perturbation(
+        p[0], p[1], p[2], p[3], p[4],
+        [](const Point3& a, const Point3& b, const Point3& c, const Point3& d) {
+          return kernel::orient3d(a, b, c, d);
+        });
+    REQUIRE(y == kernel::insphere_perturbed(p[0], p[1], p[2], p[3], p[4]));
+  }
+  CHECK(perturbed > 100);
+}
+
+TEST_CASE("triangulation3 filters: power filter agrees with kernel::power_test3") {
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> u(-1, 1), uw(0, 0.1);
+  int decided = 0, near = 0;
+  for (int it = 0; it < 100000; ++it) {
+    WeightedPoint3 q[5];
+    for (auto& x : q) x = {{u(rng), u(rng), u(rng)}, uw(rng)};
+    if (it % 2 == 1) {
+      // Put e (almost) on the orthosphere of a..d: power distance ~ 0.
+      const double s0 = squared_norm(q[0].p) - q[0].w;
+      // Solve 2 c.(p_i - p_0) = |p_i|^2 - w_i - s0 for the orthocenter c.
+      Point3 r[3];
+      double rhs[3];
+      for (int i = 0; i < 3; ++i) {
+        r[i] = 2.0 * (q[i + 1].p - q[0].p);
+        rhs[i] = squared_norm(q[i + 1].p) - q[i + 1].w - s0;
+      }
+      const double det = dot(r[0], cross(r[1], r[2]));
+      if (std::fabs(det) < 1e-6) continue;
+      const Point3 c = (1.0 / det) * (rhs[0] * cross(r[1], r[2]) + rhs[1] * cross(r[2], r[0]) +
+                                      rhs[2] * cross(r[0], r[1]));
+      q[4].w = squared_distance(q[4].p, c) - (squared_distance(q[0].p, c) - q[0].w);
+      ++near;
+    }
+    const Sign f = tessera::delaunay::detail::power_filter(q[0].p, q[0].w, q[1].p, q[1].w, q[2].p,
+                                                           q[2].w, q[3].p, q[3].w, q[4].p, q[4].w);
+    if (f == Sign::ZERO) continue;
+    ++decided;
+    REQUIRE(f == kernel::power_test3(q[0], q[1], q[2], q[3], q[4]));
+  }
+  CHECK(decided > 50000);
+  CHECK(near > 1000);
+}

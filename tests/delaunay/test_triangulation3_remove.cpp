@@ -7,6 +7,7 @@
 #include <doctest/doctest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <numeric>
 #include <random>
 
@@ -142,7 +143,9 @@ TEST_CASE("triangulation3_remove: hull vertex with a planar link") {
 
 TEST_CASE("triangulation3_remove: regular triangulation, hidden points reappear") {
   const std::size_t n = scaled(3000);
-  const auto pts = weighted(random_points3(n, Distribution::uniform, 21), 4e-3, 22);
+  // Weights of the order of the squared spacing, so that some points are hidden at any scale.
+  const double max_w = 4e-3 * std::pow(3000.0 / double(n), 2.0 / 3.0);
+  const auto pts = weighted(random_points3(n, Distribution::uniform, 21), max_w, 22);
   Triangulation3 t(Triangulation3::Kind::regular);
   t.insert(pts);
   const std::size_t hidden0 = t.number_of_hidden_points();
@@ -206,4 +209,48 @@ TEST_CASE("triangulation3_remove: interleaved insertions and removals") {
     check_valid(t);
   }
   check_same_as_rebuilt(t);
+}
+
+TEST_CASE("triangulation3_remove: a vertex of huge degree (centre of a sphere)") {
+  // The centre is adjacent to every point of the sphere: its star has ~2n cells and its link is
+  // cospherical, the worst case of the auxiliary triangulation.
+  const std::size_t m = scaled(600);
+  auto p = random_points3(m, Distribution::sphere, 14);
+  p.push_back({0.0, 0.0, 0.0});
+  Triangulation3 t;
+  const auto ids = t.insert(p);
+  std::vector<Index> star;
+  t.incident_cells(ids.back(), star);
+  CHECK(star.size() > m);  // ~2m cells (huge stars take the hash-set growth path)
+  t.remove(ids.back());
+  check_valid(t);
+  check_same_as_rebuilt(t);
+}
+
+namespace {
+/// Removes one vertex of another triangulation from inside a callback (nested removal).
+class NestedRemover : public Triangulation3Observer {
+ public:
+  explicit NestedRemover(Triangulation3& other) : other_(other) {}
+  void cells_destroyed(std::span<const Index>) override {
+    while (next_ < other_.vertex_capacity() && !other_.is_vertex(next_)) ++next_;
+    if (next_ < other_.vertex_capacity() && other_.number_of_vertices() > 20) other_.remove(next_);
+  }
+  Triangulation3& other_;
+  Index next_ = 0;
+};
+}  // namespace
+
+TEST_CASE("triangulation3_remove: an observer may remove vertices of another triangulation") {
+  Triangulation3 a, b(Triangulation3::Kind::regular);
+  a.insert(random_points3(300, Distribution::uniform, 15));
+  b.insert(weighted(random_points3(300, Distribution::uniform, 16), 2e-3, 17));
+  NestedRemover obs(b);
+  a.set_observer(&obs);
+  remove_random(a, 100, 25, 18);
+  a.set_observer(nullptr);
+  check_valid(b);
+  CHECK(b.number_of_vertices() + b.number_of_hidden_points() < 300);
+  check_same_as_rebuilt(a);
+  check_same_as_rebuilt(b);
 }

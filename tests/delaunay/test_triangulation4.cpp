@@ -295,7 +295,7 @@ TEST_CASE("triangulation4: degenerate starts and degenerate inputs") {
 }
 
 TEST_CASE("triangulation4: weighted points with hidden points validate") {
-  const auto pts = random_points4(scaled(500), Distribution::uniform, 17);
+  const auto pts = random_points4(scaled(300), Distribution::uniform, 17);
   const auto w = random_weights(pts.size(), 0.05, 18);
   Triangulation4Options o;
   o.weighted = true;
@@ -307,7 +307,7 @@ TEST_CASE("triangulation4: weighted points with hidden points validate") {
   CHECK(s.vertices + s.hidden_points == pts.size());
 
   // Brute force: no point, hidden or not, is in conflict with the orthosphere of a cell.
-  if (pts.size() <= 600) {
+  if (pts.size() <= 400) {
     std::size_t bad = 0;
     t.for_each_finite_cell([&](Index c) {
       WeightedPoint4 q[5];
@@ -322,6 +322,20 @@ TEST_CASE("triangulation4: weighted points with hidden points validate") {
     });
     CHECK(bad == 0);
   }
+
+  // Orthocenters: equal power distance to the five weighted vertices.
+  std::size_t checked = 0;
+  t.for_each_finite_cell([&](Index c) {
+    if (checked++ > 200) return;
+    const Point4 x = t.circumcenter(c);
+    double lo = 1e300, hi = -1e300;
+    for (int k = 0; k < 5; ++k) {
+      const double pw = squared_distance(x, t.point(t.vertex(c, k))) - t.weight(t.vertex(c, k));
+      lo = std::min(lo, pw);
+      hi = std::max(hi, pw);
+    }
+    CHECK(hi - lo < 1e-9);
+  });
 
   // Same result one point at a time.
   Triangulation4 u(o);

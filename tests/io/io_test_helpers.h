@@ -4,6 +4,8 @@
 #include <doctest/doctest.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <functional>
 #include <random>
@@ -85,8 +87,11 @@ inline tessera::TetMesh kuhn_cube() {
 
 /// Feeds `good` (a valid file's bytes), its truncations, and random mutations and random bytes
 /// to `parse`; only tessera::InvalidInput may come out (never a crash or another exception).
+/// The environment variable TESSERA_IO_FUZZ_SCALE=N multiplies the number of mutations (longer
+/// local fuzzing runs; the default keeps sanitizer CI fast).
 inline void fuzz_bytes(const std::string& good, const std::function<void(std::string_view)>& parse,
                        unsigned seed = 1, int mutations = 200) {
+  if (const char* s = std::getenv("TESSERA_IO_FUZZ_SCALE")) mutations *= std::max(1, std::atoi(s));
   std::mt19937 rng(seed);
   auto run = [&](const std::string& data) {
     try {

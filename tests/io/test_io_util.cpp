@@ -64,3 +64,9 @@ TEST_CASE("io_util: extensions") {
   CHECK(iod::directory_of("a/b/c.nhdr") == "a/b/");
   CHECK(iod::directory_of("c.nhdr") == "");
 }
+
+TEST_CASE("io_util: reading a directory or a missing file is InvalidInput") {
+  IO_CHECK_INVALID(iod::read_file(TESSERA_SOURCE_DIR), "is a directory");
+  IO_CHECK_INVALID(iod::read_file(io_test::temp_path("no/such/file")), "cannot open file");
+  IO_CHECK_INVALID(iod::write_file(io_test::temp_path("no/such/dir/file"), "x"), "cannot open file");
+}

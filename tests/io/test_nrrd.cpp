@@ -98,6 +98,20 @@ TEST_CASE("nrrd: fixtures written by another writer") {
   }
 }
 
+TEST_CASE("nrrd: line skip, byte skip and byte skip -1") {
+  const std::string raw = "skip this line\nXY" + std::string("\x01\x02\x03\x04\x05\x06\x07\x08", 8);
+  iod::write_file(temp_path("skip.raw"), raw);
+  iod::write_file(temp_path("skip.nhdr"),
+                  "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 2 2 2\nencoding: raw\nline skip: 1\n"
+                  "byte skip: 2\ndata file: skip.raw\n");
+  LabelImage a = read_nrrd(temp_path("skip.nhdr"));
+  CHECK(a.labels == std::vector<std::int32_t>{1, 2, 3, 4, 5, 6, 7, 8});
+  iod::write_file(temp_path("end.nrrd"), "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 2 2 2\nbyte skip: -1\n\n"
+                                         "junk" + std::string("\x01\x02\x03\x04\x05\x06\x07\x08", 8));
+  LabelImage b = read_nrrd(temp_path("end.nrrd"));
+  CHECK(b.labels == std::vector<std::int32_t>{1, 2, 3, 4, 5, 6, 7, 8});
+}
+
 TEST_CASE("nrrd: errors") {
   IO_CHECK_INVALID(read_nrrd(fixture("rotated.nrrd")), "not axis-aligned");
   IO_CHECK_INVALID(read_nrrd(fixture("float.nrrd")), "unsupported voxel type 'float'");

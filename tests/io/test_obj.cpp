@@ -28,6 +28,13 @@ TEST_CASE("obj: v/vt/vn corners, quads, negative indices, ignored statements") {
   CHECK(r.triangles == expect);
 }
 
+TEST_CASE("obj: CRLF line ends, tabs and trailing comments") {
+  TriangleSurface r = parse_obj("v 0 0 0\r\nv\t1 0 0\r\nv 0 1 0 # c\r\nf 1 2 3 # face\r\n", "crlf.obj");
+  CHECK(r.vertices.size() == 3);
+  CHECK(r.vertices[1] == Point3{1, 0, 0});
+  CHECK(r.triangles.size() == 1);
+}
+
 TEST_CASE("obj: errors") {
   IO_CHECK_INVALID(parse_obj("", "e.obj"), "e.obj: empty file");
   IO_CHECK_INVALID(parse_obj("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n", "r.obj"), "r.obj:4: vertex index 4 out of range");
@@ -53,7 +60,7 @@ TEST_CASE("obj: the shared meshes read fast and whole") {
     auto t0 = std::chrono::steady_clock::now();
     TriangleSurface s = read_obj(path);
     double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    MESSAGE(c.file << ": " << ms << " ms");
+    MESSAGE(std::string(c.file) << ": " << ms << " ms");
     CHECK(s.vertices.size() == c.v);
     CHECK(s.triangles.size() == c.f);
     // Loose bound (sanitizer builds are ~10x slower); Release takes a few ms.

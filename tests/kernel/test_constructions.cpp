@@ -251,7 +251,9 @@ TEST_CASE("constructions: weighted orthospheres (triangle, tetrahedron, 4-simple
     std::vector<QPoint> qp;
     for (auto& q : p) qp.push_back(test::qpoint(q));
     if (test::ref_orient(qp) != Sign::ZERO) {
+      auto before = construction_stats().exact;
       const Sphere3 s = orthosphere(p[0], p[1], p[2], p[3]);
+      tet.exact += long(construction_stats().exact - before);
       const double c[3] = {s.center.x, s.center.y, s.center.z};
       check_sphere<Point3>(qp, c, s.squared_radius, tet, "weighted tet");
       CHECK(orthocenter(p[0], p[1], p[2], p[3]) == s.center);
@@ -262,12 +264,16 @@ TEST_CASE("constructions: weighted orthospheres (triangle, tetrahedron, 4-simple
       for (auto& q : p2) q.w += shift;
       std::vector<QPoint> qp2;
       for (auto& q : p2) qp2.push_back(test::qpoint(q));
+      before = construction_stats().exact;
       const Sphere3 s2 = orthosphere(p2[0], p2[1], p2[2], p2[3]);
+      tetcancel.exact += long(construction_stats().exact - before);
       const double c2[3] = {s2.center.x, s2.center.y, s2.center.z};
       check_sphere<Point3>(qp2, c2, s2.squared_radius, tetcancel, "weight ~ 0");
     }
     qp.pop_back();
+    auto before_t = construction_stats().exact;
     const Sphere3 t = orthosphere(p[0], p[1], p[2]);
+    tri.exact += long(construction_stats().exact - before_t);
     const double ct[3] = {t.center.x, t.center.y, t.center.z};
     check_sphere<Point3>(qp, ct, t.squared_radius, tri, "weighted triangle");
 
@@ -276,7 +282,9 @@ TEST_CASE("constructions: weighted orthospheres (triangle, tetrahedron, 4-simple
     std::vector<QPoint> q4;
     for (auto& q : w4) q4.push_back(test::qpoint(q));
     if (test::ref_orient(q4) != Sign::ZERO) {
+      const auto before4 = construction_stats().exact;
       const Sphere4 s = orthosphere(w4[0], w4[1], w4[2], w4[3], w4[4]);
+      s4.exact += long(construction_stats().exact - before4);
       check_sphere<Point4>(q4, s.center.c.data(), s.squared_radius, s4, "weighted 4-simplex");
     }
   }
@@ -291,7 +299,7 @@ TEST_CASE("constructions: weighted orthospheres (triangle, tetrahedron, 4-simple
 TEST_CASE("constructions: 4-simplex circumsphere, random and nearly flat") {
   std::mt19937_64 g(4242);
   const int n = scale_env(700);
-  ErrStats random, nearflat, tiny;
+  ErrStats random, nearflat, tiny, shaped;
   for (int i = 0; i < n; ++i) {
     Point4 p[5];
     for (auto& q : p) q = rand_point4(g, -1, 1);
@@ -303,10 +311,24 @@ TEST_CASE("constructions: 4-simplex circumsphere, random and nearly flat") {
         ++st.flat;
         return;
       }
+      const auto before = construction_stats().exact;
       const Sphere4 s = circumsphere(v[0], v[1], v[2], v[3], v[4]);
+      st.exact += long(construction_stats().exact - before);
       check_sphere<Point4>(qp, s.center.c.data(), s.squared_radius, st, what);
     };
     run(p, random, "random 4D");
+    {
+      // Regular 4-simplex (e1..e4 and (f,f,f,f), f = (1 - sqrt 5) / 4), jittered, random place.
+      const double f = (1 - std::sqrt(5.0)) / 4;
+      std::uniform_real_distribution<double> uj(-0.25, 0.25), us(0.001, 0.1);
+      const double size = us(g);
+      const Point4 t = rand_point4(g, -1, 1);
+      Point4 w[5];
+      for (int k = 0; k < 5; ++k)
+        for (int j = 0; j < 4; ++j)
+          w[k][j] = t[j] + size * ((k < 4 ? (j == k ? 1.0 : 0.0) : f) + uj(g));
+      run(w, shaped, "well-shaped 4D");
+    }
     Point4 t[5];
     for (int k = 0; k < 5; ++k)
       for (int j = 0; j < 4; ++j) t[k][j] = p[k][j] * 1e-150;
@@ -322,6 +344,7 @@ TEST_CASE("constructions: 4-simplex circumsphere, random and nearly flat") {
   }
   std::printf("circumsphere(4-simplex), %d cases each:\n", n);
   random.report("random in [-1,1]^4");
+  shaped.report("well-shaped, size .001-.1");
   tiny.report("random * 1e-150");
   nearflat.report("nearly flat");
   CHECK(random.max_scale <= kMeasuredUlps);

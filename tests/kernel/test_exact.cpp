@@ -3,11 +3,11 @@
 // range: results are checked against configurations whose sign is known by construction.
 #include <doctest/doctest.h>
 
-#include "tessera/kernel/exact.h"
-#include "tessera/kernel/predicates.h"
-
 #include <cmath>
 #include <random>
+
+#include "tessera/kernel/exact.h"
+#include "tessera/kernel/predicates.h"
 
 using namespace tessera;
 using namespace tessera::kernel;
@@ -73,7 +73,8 @@ TEST_CASE("exact: 4D predicates with mixed huge and tiny coordinates") {
       CHECK(insphere4(o, e1, e2, e3, e4, Point4{{s, s, 0, -t}}) == Sign::NEGATIVE);
       const WeightedPoint4 w[5] = {{o, 0}, {e1, 0}, {e2, 0}, {e3, 0}, {e4, 0}};
       CHECK(power_test4(w[0], w[1], w[2], w[3], w[4], {Point4{{s, s, 0, 0}}, t}) == Sign::POSITIVE);
-      CHECK(power_test4(w[0], w[1], w[2], w[3], w[4], {Point4{{s, s, 0, 0}}, -t}) == Sign::NEGATIVE);
+      CHECK(power_test4(w[0], w[1], w[2], w[3], w[4], {Point4{{s, s, 0, 0}}, -t}) ==
+            Sign::NEGATIVE);
     }
     CHECK(insphere4(o, e1, e2, e3, e4, Point4{{s, s, 0, 0}}) == Sign::ZERO);
   }
@@ -89,7 +90,8 @@ TEST_CASE("exact: scale invariance on random input across the exponent range") {
     const Sign s = exact::insphere(p[0], p[1], p[2], p[3], p[4]);
     for (int k : {-1000, -498, 300, 490}) {
       Point3 q[5];
-      for (int j = 0; j < 5; ++j) q[j] = {std::ldexp(p[j].x, k), std::ldexp(p[j].y, k), std::ldexp(p[j].z, k)};
+      for (int j = 0; j < 5; ++j)
+        q[j] = {std::ldexp(p[j].x, k), std::ldexp(p[j].y, k), std::ldexp(p[j].z, k)};
       CHECK(orient3d(q[0], q[1], q[2], q[3]) == o);
       CHECK(insphere(q[0], q[1], q[2], q[3], q[4]) == s);
     }
@@ -101,13 +103,15 @@ TEST_CASE("exact: diametric sphere and distance comparisons far from unit scale"
     const double s = std::ldexp(1.0, k);
     const Point3 x{s, 0, 0}, y{0, s, 0}, mx{-s, 0, 0};
     CHECK(side_of_diametric_sphere(x, y, mx, Point3{0, 0, s}) == Sign::ZERO);
-    CHECK(side_of_diametric_sphere(x, y, mx, Point3{0, 0, std::nextafter(s, 0.0)}) == Sign::POSITIVE);
-    CHECK(side_of_diametric_sphere(x, y, mx, Point3{std::ldexp(1.0, -1074), 0, s}) == Sign::NEGATIVE);
+    CHECK(side_of_diametric_sphere(x, y, mx, Point3{0, 0, std::nextafter(s, 0.0)}) ==
+          Sign::POSITIVE);
+    CHECK(side_of_diametric_sphere(x, y, mx, Point3{std::ldexp(1.0, -1074), 0, s}) ==
+          Sign::NEGATIVE);
     CHECK(compare_squared_distance(Point3{0, 0, 0}, x, Point3{0, std::nextafter(s, 0.0), 0}) ==
           Sign::POSITIVE);
     CHECK(compare_squared_distance(Point3{0, 0, 0}, x, y) == Sign::ZERO);
     CHECK(compare_power_distance(Point3{0, 0, 0}, {x, s * s}, {Point3{0, 0, 0}, 0}) == Sign::ZERO);
-    CHECK(compare_power_distance(Point3{0, 0, 0}, {x, s * s}, {Point3{0, 0, 0}, std::ldexp(1.0, -1074)}) ==
-          Sign::POSITIVE);
+    CHECK(compare_power_distance(Point3{0, 0, 0}, {x, s * s},
+                                 {Point3{0, 0, 0}, std::ldexp(1.0, -1074)}) == Sign::POSITIVE);
   }
 }

@@ -4,13 +4,13 @@
 // A filter may defer (return 0) but must never return a sign different from the exact one.
 #include <doctest/doctest.h>
 
-#include "tessera/kernel/exact.h"
-#include "tessera/kernel/predicates.h"
-#include "tessera/kernel/predicates_filter.h"
-
 #include <cmath>
 #include <cstdlib>
 #include <random>
+
+#include "tessera/kernel/exact.h"
+#include "tessera/kernel/predicates.h"
+#include "tessera/kernel/predicates_filter.h"
 
 using namespace tessera;
 using namespace tessera::kernel;
@@ -134,7 +134,8 @@ TEST_CASE("filter: orient4d, insphere4 and power_test4 on snapped points") {
       const Point4 a = g.p4(s), b = g.p4(s), c = g.p4(s), d = g.p4(s);
       const double u = g.uni(-2, 2), v = g.uni(-2, 2), w = g.uni(-2, 2);
       Point4 e;
-      for (int k = 0; k < 4; ++k) e[k] = a[k] + u * (b[k] - a[k]) + v * (c[k] - a[k]) + w * (d[k] - a[k]);
+      for (int k = 0; k < 4; ++k)
+        e[k] = a[k] + u * (b[k] - a[k]) + v * (c[k] - a[k]) + w * (d[k] - a[k]);
       e = g.nudge(e);
       to.add(filter::orient4d(a, b, c, d, e), exact::orient4d(a, b, c, d, e));
       const Point4 ctr = g.p4(s);
@@ -196,7 +197,8 @@ TEST_CASE("filter: random input is decided by the filter") {
   CHECK(deferred < 5);
 }
 
-// ---- the error bound itself: |det_double - det_exact| <= eps, measured with GMP rationals --------
+// ---- the error bound itself: |det_double - det_exact| <= eps, measured with GMP rationals
+// --------
 
 #include <gmp.h>
 
@@ -379,7 +381,8 @@ TEST_CASE("filter: measured rounding error never exceeds the derived bound") {
   CHECK(bs4.n > 0);
 }
 
-TEST_CASE("filter: diametric sphere bound and the filtered coplanar tests against the exact stage") {
+TEST_CASE(
+    "filter: diametric sphere bound and the filtered coplanar tests against the exact stage") {
   Gen g(31);
   BoundCheck bd;
   const int n = 200 * scale();
@@ -434,7 +437,9 @@ TEST_CASE("filter: diametric sphere bound and the filtered coplanar tests agains
       CHECK(coplanar_side_of_bounded_circle(z[0], z[1], z[2], z[3]) == ec);
       if (ec != Sign::ZERO)
         CHECK(coplanar_side_of_bounded_circle_perturbed(z[0], z[1], z[2], z[3]) == ec);
-      const WeightedPoint3 wz[4] = {{z[0], 0.1 * s * s}, {z[1], 0.1 * s * s}, {z[2], 0.1 * s * s},
+      const WeightedPoint3 wz[4] = {{z[0], 0.1 * s * s},
+                                    {z[1], 0.1 * s * s},
+                                    {z[2], 0.1 * s * s},
                                     {z[3], g.nudge(0.1 * s * s)}};
       CHECK(coplanar_power_test(wz[0], wz[1], wz[2], wz[3]) ==
             exact::coplanar_power_test(wz[0], wz[1], wz[2], wz[3]));
@@ -449,7 +454,8 @@ TEST_CASE("filter: diametric sphere bound and the filtered coplanar tests agains
       if (exact::cohyperplanar_orient(f[0], f[1], f[2], f[3]) == Sign::ZERO) continue;
       const Sign e4 = exact::cohyperplanar_side_of_bounded_sphere(f[0], f[1], f[2], f[3], f[4]);
       CHECK(cohyperplanar_side_of_bounded_sphere(f[0], f[1], f[2], f[3], f[4]) == e4);
-      const WeightedPoint4 wf[5] = {{f[0], 0.5}, {f[1], 0.25}, {f[2], 0.5}, {f[3], 0}, {f[4], 0.125}};
+      const WeightedPoint4 wf[5] = {
+          {f[0], 0.5}, {f[1], 0.25}, {f[2], 0.5}, {f[3], 0}, {f[4], 0.125}};
       CHECK(cohyperplanar_power_test(wf[0], wf[1], wf[2], wf[3], wf[4]) ==
             exact::cohyperplanar_power_test(wf[0], wf[1], wf[2], wf[3], wf[4]));
       ++decided;

@@ -3,9 +3,6 @@
 // alternating under permutations, equal to an explicit numeric perturbation eps^rank with a tiny
 // dyadic eps, and coplanar / cohyperplanar versions consistent with the 3D / 4D ones.
 #include <doctest/doctest.h>
-
-#include "tessera/kernel/predicates.h"
-
 #include <gmp.h>
 
 #include <algorithm>
@@ -14,6 +11,9 @@
 #include <numeric>
 #include <random>
 #include <vector>
+
+#include "tessera/kernel/exact.h"
+#include "tessera/kernel/predicates.h"
 
 using namespace tessera;
 using namespace tessera::kernel;
@@ -53,8 +53,9 @@ void det_rec(std::vector<Mpz>& m, int n, std::vector<int> rows, std::vector<int>
   }
 }
 
-/// -sign det [1, x_i, 2^(K N) l_i + 2^(K (N - rank_i))] for integer points (rank 1 = lexicographically
-/// largest), i.e. the predicate with the lift of the rank-r point raised by eps^r, eps = 2^-K.
+/// -sign det [1, x_i, 2^(K N) l_i + 2^(K (N - rank_i))] for integer points (rank 1 =
+/// lexicographically largest), i.e. the predicate with the lift of the rank-r point raised by
+/// eps^r, eps = 2^-K.
 template <class P>
 int numeric_perturbed(const std::vector<P>& pts, const std::vector<double>& w,
                       const std::vector<bool>& perturbable, int K) {
@@ -116,7 +117,8 @@ std::vector<Point4> grid4(int n) {
   for (int x = 0; x < n; ++x)
     for (int y = 0; y < n; ++y)
       for (int z = 0; z < n; ++z)
-        for (int t = 0; t < n; ++t) g.push_back(Point4{{double(x), double(y), double(z), double(t)}});
+        for (int t = 0; t < n; ++t)
+          g.push_back(Point4{{double(x), double(y), double(z), double(t)}});
   return g;
 }
 
@@ -137,8 +139,8 @@ Sign ins3(const std::vector<Point3>& p, const std::vector<double>& w, bool weigh
 }
 Sign ins4(const std::vector<Point4>& p, const std::vector<double>& w, bool weighted) {
   if (!weighted) return insphere4_perturbed(p[0], p[1], p[2], p[3], p[4], p[5]);
-  return power_test4_perturbed({p[0], w[0]}, {p[1], w[1]}, {p[2], w[2]}, {p[3], w[3]},
-                               {p[4], w[4]}, {p[5], w[5]});
+  return power_test4_perturbed({p[0], w[0]}, {p[1], w[1]}, {p[2], w[2]}, {p[3], w[3]}, {p[4], w[4]},
+                               {p[5], w[5]});
 }
 
 }  // namespace
@@ -167,8 +169,12 @@ TEST_CASE("perturbation: 3D in-sphere and power tests on grids are never ZERO an
         CHECK(raw == base);
       else
         ++degenerate;
-      // reference: explicit perturbation eps^rank with eps = 2^-40
+      // reference: explicit perturbation eps^rank with eps = 2^-40; and the GMP stage directly
+      // (small-integer input is otherwise decided in double, predicates.cpp)
       CHECK(numeric_perturbed(p, w, std::vector<bool>(5, true), 40) == int(base));
+      CHECK((weighted ? exact::power_test3_perturbed({p[0], w[0]}, {p[1], w[1]}, {p[2], w[2]},
+                                                     {p[3], w[3]}, {p[4], w[4]})
+                      : exact::insphere_perturbed(p[0], p[1], p[2], p[3], p[4])) == base);
       // all 120 permutations: sign(perm) * answer is constant whenever the first four are a cell
       std::vector<int> perm{0, 1, 2, 3, 4};
       do {
@@ -211,6 +217,9 @@ TEST_CASE("perturbation: 4D in-sphere and power tests on grids are never ZERO an
       else
         ++degenerate;
       CHECK(numeric_perturbed(p, w, std::vector<bool>(6, true), 40) == int(base));
+      CHECK((weighted ? exact::power_test4_perturbed({p[0], w[0]}, {p[1], w[1]}, {p[2], w[2]},
+                                                     {p[3], w[3]}, {p[4], w[4]}, {p[5], w[5]})
+                      : exact::insphere4_perturbed(p[0], p[1], p[2], p[3], p[4], p[5])) == base);
       // every transposition flips the sign (when the permuted simplex is non-degenerate)
       for (int i = 0; i < 6; ++i)
         for (int j = i + 1; j < 6; ++j) {
@@ -225,8 +234,9 @@ TEST_CASE("perturbation: 4D in-sphere and power tests on grids are never ZERO an
   CHECK(degenerate > 10);
 }
 
-TEST_CASE("perturbation: coplanar tests are total and match 3D with a lexicographically "
-          "smallest apex") {
+TEST_CASE(
+    "perturbation: coplanar tests are total and match 3D with a lexicographically "
+    "smallest apex") {
   std::mt19937_64 rng(3);
   // planes with different normals: generic, vertical (xy projection degenerate), axis-parallel
   const std::array<std::array<int, 3>, 3> planes{{{1, 1, 1}, {1, -1, 0}, {0, 0, 1}}};
@@ -237,15 +247,17 @@ TEST_CASE("perturbation: coplanar tests are total and match 3D with a lexicograp
     for (int x = -2; x <= 2; ++x)
       for (int y = -2; y <= 2; ++y)
         for (int z = -2; z <= 2; ++z)
-          if (n[0] * x + n[1] * y + n[2] * z == 0) pl.push_back(Point3{double(x), double(y), double(z)});
+          if (n[0] * x + n[1] * y + n[2] * z == 0)
+            pl.push_back(Point3{double(x), double(y), double(z)});
     int degenerate = 0;
     for (int weighted = 0; weighted < 2; ++weighted)
       for (int t = 0; t < trials; ++t) {
         const auto id = pick(rng, pl.size(), 4);
         const Point3 &a = pl[id[0]], &b = pl[id[1]], &c = pl[id[2]], &p = pl[id[3]];
         if (coplanar_orient(a, b, c) == Sign::ZERO) continue;
-        WeightedPoint3 wa{a, weighted ? double(rng() % 3) : 0.0}, wb{b, weighted ? double(rng() % 3) : 0.0},
-            wc{c, weighted ? double(rng() % 3) : 0.0}, wq{p, weighted ? double(rng() % 3) : 0.0};
+        WeightedPoint3 wa{a, weighted ? double(rng() % 3) : 0.0},
+            wb{b, weighted ? double(rng() % 3) : 0.0}, wc{c, weighted ? double(rng() % 3) : 0.0},
+            wq{p, weighted ? double(rng() % 3) : 0.0};
         const Sign s = weighted ? coplanar_power_test_perturbed(wa, wb, wc, wq)
                                 : coplanar_side_of_bounded_circle_perturbed(a, b, c, p);
         REQUIRE(s != Sign::ZERO);
@@ -276,8 +288,9 @@ TEST_CASE("perturbation: coplanar tests are total and match 3D with a lexicograp
   }
 }
 
-TEST_CASE("perturbation: cohyperplanar tests are total and match 4D with a lexicographically "
-          "smallest apex") {
+TEST_CASE(
+    "perturbation: cohyperplanar tests are total and match 4D with a lexicographically "
+    "smallest apex") {
   std::mt19937_64 rng(4);
   const std::array<std::array<int, 4>, 3> flats{{{1, 1, 1, 1}, {1, -1, 0, 0}, {0, 0, 0, 1}}};
   const int trials = 60 * env_scale();

@@ -2,12 +2,12 @@
 // Sign conventions and basic behaviour of every predicate in predicates.h.
 #include <doctest/doctest.h>
 
+#include <cmath>
+#include <limits>
+
 #include "tessera/common/error.h"
 #include "tessera/kernel/exact.h"
 #include "tessera/kernel/predicates.h"
-
-#include <cmath>
-#include <limits>
 
 using namespace tessera;
 using namespace tessera::kernel;
@@ -97,9 +97,11 @@ TEST_CASE("predicates: distance comparisons and diametric sphere") {
   CHECK(compare_squared_distance(O, Point3{2, 0, 0}, Point3{0, 1, 1}) == Sign::POSITIVE);
   CHECK(compare_squared_distance(O, Point3{1, 1, 0}, Point3{0, 1, 1}) == Sign::ZERO);
   CHECK(compare_squared_distance(O, Point3{1, 0, 0}, Point3{0, 1, 1}) == Sign::NEGATIVE);
-  CHECK(compare_power_distance(O, wp(Point3{2, 0, 0}, 1), wp(Point3{0, 1, 1}, 0)) == Sign::POSITIVE);
+  CHECK(compare_power_distance(O, wp(Point3{2, 0, 0}, 1), wp(Point3{0, 1, 1}, 0)) ==
+        Sign::POSITIVE);
   CHECK(compare_power_distance(O, wp(Point3{2, 0, 0}, 2), wp(Point3{0, 1, 1}, 0)) == Sign::ZERO);
-  CHECK(compare_power_distance(O, wp(Point3{2, 0, 0}, 5), wp(Point3{0, 1, 1}, 0)) == Sign::NEGATIVE);
+  CHECK(compare_power_distance(O, wp(Point3{2, 0, 0}, 5), wp(Point3{0, 1, 1}, 0)) ==
+        Sign::NEGATIVE);
   // triangle X, Y, -X: circumcentre O, radius 1
   const Point3 mx{-1, 0, 0};
   CHECK(side_of_diametric_sphere(X, Y, mx, Point3{0, 0, 0.5}) == Sign::POSITIVE);
@@ -145,7 +147,8 @@ TEST_CASE("predicates: NaN and infinite input throw InvalidInput") {
     CHECK_THROWS_AS(orient3d(b3, b3, Y, Z), InvalidInput);
     CHECK_THROWS_AS(insphere(O, X, b3, Z, Y), InvalidInput);
     CHECK_THROWS_AS(insphere_perturbed(O, X, Y, Z, b3), InvalidInput);
-    CHECK_THROWS_AS(power_test3(wp(O), wp(X), wp(Y), wp(Z), wp(Point3{1, 1, 1}, bad)), InvalidInput);
+    CHECK_THROWS_AS(power_test3(wp(O), wp(X), wp(Y), wp(Z), wp(Point3{1, 1, 1}, bad)),
+                    InvalidInput);
     CHECK_THROWS_AS(power_test3_perturbed(wp(O, bad), wp(X), wp(Y), wp(Z), wp(Point3{1, 1, 1})),
                     InvalidInput);
     CHECK_THROWS_AS(compare_lexicographic(b3, O), InvalidInput);

@@ -3,13 +3,13 @@
 // live and exited threads.
 #include <doctest/doctest.h>
 
-#include "tessera/kernel/predicate_stats.h"
-#include "tessera/kernel/predicates.h"
-
 #include <cstring>
 #include <random>
 #include <thread>
 #include <vector>
+
+#include "tessera/kernel/predicate_stats.h"
+#include "tessera/kernel/predicates.h"
 
 using namespace tessera;
 using namespace tessera::kernel;
@@ -80,7 +80,8 @@ TEST_CASE("predicate stats: threads, live and exited, are summed") {
   CHECK(predicate_stats(PredicateId::orient4d).calls == std::uint64_t(threads) * per);
   // a new thread recycles an exited thread's block: counts survive
   std::thread([] {
-    const Point4 o{{0, 0, 0, 0}}, e1{{1, 0, 0, 0}}, e2{{0, 1, 0, 0}}, e3{{0, 0, 1, 0}}, e4{{0, 0, 0, 1}};
+    const Point4 o{{0, 0, 0, 0}}, e1{{1, 0, 0, 0}}, e2{{0, 1, 0, 0}}, e3{{0, 0, 1, 0}},
+        e4{{0, 0, 0, 1}};
     (void)orient4d(o, e1, e2, e3, e4);
   }).join();
   CHECK(predicate_stats(PredicateId::orient4d).calls == std::uint64_t(threads) * per + 1);

@@ -68,7 +68,8 @@ std::map<std::string, Tally>& table() {
   return t;
 }
 
-void record(const char* name, Sign ours, Sign ref, const std::string& input) {
+template <class Describe>
+void record(const char* name, Sign ours, Sign ref, const Describe& input) {
   Tally& t = table()[name];
   ++t.cases;
   if (ref == Sign::ZERO) ++t.zeros;
@@ -76,16 +77,22 @@ void record(const char* name, Sign ours, Sign ref, const std::string& input) {
     ++t.disagreements;
     if (t.disagreements <= 3)
       FAIL_CHECK(name << ": ours " << sign_name(ours) << " reference " << sign_name(ref)
-                      << " on " << input);
+                      << " on " << input());
   }
 }
 
-#define CMP(name, ours, ref, ...) record(name, ours, ref, args(__VA_ARGS__))
+// The input is formatted only when reporting a disagreement.
+#define CMP(name, ours, ref, ...) record(name, ours, ref, [&] { return args(__VA_ARGS__); })
 
 void print_table(const char* title) {
   std::printf("%s\n  %-48s %8s %8s %12s\n", title, "predicate", "cases", "ref==0", "disagreements");
-  for (const auto& [k, t] : table())
+  long bad = 0;
+  for (const auto& [k, t] : table()) {
     std::printf("  %-48s %8ld %8ld %12ld\n", k.c_str(), t.cases, t.zeros, t.disagreements);
+    bad += t.disagreements;
+  }
+  std::fflush(stdout);
+  CHECK(bad == 0);
   table().clear();
 }
 

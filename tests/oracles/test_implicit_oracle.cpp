@@ -2,11 +2,11 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
-#include <utility>
 #include <random>
 #include <set>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "tessera/common/error.h"
@@ -74,9 +74,12 @@ TEST_CASE("implicit_oracle: the tangle cube's extent is 1.389 (diagonal), as doc
 TEST_CASE("implicit_oracle: each catalog surface reaches exactly its documented extent") {
   // Extents derived by hand (see the catalog descriptions): the surface meets the sphere of
   // radius 0.995 e and not the one of radius 1.005 e.
-  const std::pair<const char*, double> extents[] = {
-      {"sphere", 1.0},  {"ellipsoid", 1.0}, {"torus", 1.0},
-      {"tangle", 1.389}, {"genus2", std::sqrt(1.1) / 1.2}, {"two-spheres", 0.9}};
+  const std::pair<const char*, double> extents[] = {{"sphere", 1.0},
+                                                    {"ellipsoid", 1.0},
+                                                    {"torus", 1.0},
+                                                    {"tangle", 1.389},
+                                                    {"genus2", std::sqrt(1.1) / 1.2},
+                                                    {"two-spheres", 0.9}};
   for (const auto& [name, e] : extents) {
     CAPTURE(name);
     const CatalogSurface& s = find_implicit(name);
@@ -178,6 +181,9 @@ TEST_CASE("implicit_oracle: initial points lie on the surface and cover every co
     CHECK(pts.size() >= 20);
     for (const auto& p : pts) CHECK(implicit_distance(o, p.point) <= o.accuracy());
     CHECK(count_components(pts) == std::size_t(s.components));
+    // Every component gets min_points_per_component points even with a hint of 1.
+    const auto few = o.initial_points(1);
+    CHECK(few.size() == std::size_t(4 * s.components));
   }
   const ImplicitOracle two = ImplicitOracle::from_catalog("two-spheres");
   bool left = false, right = false;
@@ -207,14 +213,14 @@ TEST_CASE("implicit_oracle: a tiny third sphere between grid nodes is found by t
   const ImplicitOracle o = ImplicitOracle::from_expression(expr, opt);
   const auto pts = o.initial_points(1);
   CHECK(count_components(pts) == 3);
-  bool tiny = false;
+  int tiny = 0;
   for (const auto& p : pts)
-    if (std::abs(distance(p.point, c) - 0.05) <= 2e-6) tiny = true;
-  CHECK(tiny);
+    if (std::abs(distance(p.point, c) - 0.05) <= 2e-6) ++tiny;
+  CHECK(tiny >= opt.min_points_per_component);  // enough for restricted facets around it
+  for (const auto& p : pts) CHECK(implicit_distance(o, p.point) <= o.accuracy());
   // A tiny bubble (positive f) inside a big ball is found by the ascent.
-  const std::string bubble = "max(x^2+y^2+z^2-1, 0.0025-(x-" + std::to_string(c.x / 2) +
-                             ")^2-(y-" + std::to_string(c.y / 2) + ")^2-(z-" +
-                             std::to_string(c.z / 2) + ")^2)";
+  const std::string bubble = "max(x^2+y^2+z^2-1, 0.0025-(x-" + std::to_string(c.x / 2) + ")^2-(y-" +
+                             std::to_string(c.y / 2) + ")^2-(z-" + std::to_string(c.z / 2) + ")^2)";
   const auto pb = ImplicitOracle::from_expression(bubble, opt).initial_points(1);
   CHECK(count_components(pb) == 2);
 }
@@ -269,8 +275,8 @@ TEST_CASE("implicit_oracle: a bounding radius that cuts the surface is rejected"
 }
 
 TEST_CASE("implicit_oracle: expression evaluation is safe from several threads") {
-  const ImplicitOracle o = ImplicitOracle::from_expression("x^2+(y/0.6)^2+(z/0.4)^2-1",
-                                                           {{{0, 0, 0}, 1.6}});
+  const ImplicitOracle o =
+      ImplicitOracle::from_expression("x^2+(y/0.6)^2+(z/0.4)^2-1", {{{0, 0, 0}, 1.6}});
   const ImplicitOracle ref = ImplicitOracle::from_catalog("ellipsoid");
   std::vector<int> bad(4, 0);
   std::vector<std::thread> threads;
@@ -284,4 +290,23 @@ TEST_CASE("implicit_oracle: expression evaluation is safe from several threads")
     });
   for (auto& th : threads) th.join();
   for (int b : bad) CHECK(b == 0);
+}
+
+TEST_CASE("implicit_oracle: intersect_all returns every crossing in order") {
+  const ImplicitOracle two = ImplicitOracle::from_catalog("two-spheres");
+  Intersection x[8];
+  const std::size_t n = two.intersect_all({-1.5, 0.01, 0.02}, {1.5, 0.01, 0.02}, x, 8);
+  REQUIRE(n == 4);
+  const double expect[4] = {-0.9, -0.1, 0.1, 0.9};
+  for (std::size_t i = 0; i < 4; ++i) {
+    CHECK(x[i].point.x == doctest::Approx(expect[i]).epsilon(1e-3));
+    CHECK(x[i].label_before == int(i % 2));
+    CHECK(x[i].label_after == int(1 - i % 2));
+    if (i > 0) CHECK(x[i].t > x[i - 1].t);
+  }
+  // Capacity smaller than the count: the first ones are written, all are counted.
+  Intersection y[1];
+  CHECK(two.intersect_all({-1.5, 0.01, 0.02}, {1.5, 0.01, 0.02}, y, 1) == 4);
+  CHECK(y[0].point.x == doctest::Approx(-0.9).epsilon(1e-3));
+  CHECK(two.intersect_all({-1.5, 1.0, 0}, {1.5, 1.0, 0}, nullptr, 0) == 0);
 }

@@ -2,6 +2,7 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <map>
 #include <random>
 #include <set>
 #include <string>
@@ -36,7 +37,8 @@ LabelImage make_image() {
     for (std::size_t j = 0; j < 40; ++j)
       for (std::size_t i = 0; i < 40; ++i)
         im.labels[im.index(i, j, k)] =
-            truth({im.origin[0] + double(i) * kS, im.origin[1] + double(j) * kS, im.origin[2] + double(k) * kS});
+            truth({im.origin[0] + double(i) * kS, im.origin[1] + double(j) * kS,
+                   im.origin[2] + double(k) * kS});
   return im;
 }
 
@@ -60,7 +62,8 @@ TEST_CASE("label_image_oracle: labels are the voxel labels, 0 outside the image"
   for (std::size_t k = 0; k < 40; k += 3)
     for (std::size_t j = 0; j < 40; j += 3)
       for (std::size_t i = 0; i < 40; i += 3) {
-        const Point3 c{im.origin[0] + double(i) * kS, im.origin[1] + double(j) * kS, im.origin[2] + double(k) * kS};
+        const Point3 c{im.origin[0] + double(i) * kS, im.origin[1] + double(j) * kS,
+                       im.origin[2] + double(k) * kS};
         CHECK(o.label(c) == im.at(i, j, k));
         CHECK(o.label(c + Point3{0.024, -0.024, 0.02}) == im.at(i, j, k));  // same voxel
       }
@@ -134,18 +137,29 @@ TEST_CASE("label_image_oracle: segments through voxel edges and corners") {
 TEST_CASE("label_image_oracle: initial points cover every component of every label") {
   const LabelImageOracle o(make_image());
   const auto pts = o.initial_points(1);
-  // label 1, label 2, label 3 and the label-0 cavity.
-  REQUIRE(pts.size() == 4);
-  std::set<int> comps;
+  // label 1, label 2, label 3 and the label-0 cavity; the first point of each component is the
+  // lower-z face of its first voxel, then 3 more on its boundary.
+  std::map<int, int> per_comp;
   bool cavity = false;
-  for (const auto& p : pts) {
-    comps.insert(p.component);
-    // Exactly on a boundary: the lower-z face of the component's first voxel.
-    const int above = o.label(p.point + Point3{0, 0, 1e-9}), below = o.label(p.point - Point3{0, 0, 1e-9});
-    CHECK(above != below);
-    if (above == 0 && distance(p.point, {-0.3, 0.05, 0.45}) < 0.15 + kS) cavity = true;
+  for (std::size_t m = 0; m < pts.size(); ++m) {
+    const auto& p = pts[m];
+    const bool first = per_comp[p.component]++ == 0;
+    bool on = false;
+    for (int ax = 0; ax < 3; ++ax) {
+      Point3 e{0, 0, 0};
+      e[std::size_t(ax)] = 1e-9;
+      if (o.label(p.point + e) != o.label(p.point - e)) on = true;
+    }
+    CHECK(on);
+    if (first) {
+      const int above = o.label(p.point + Point3{0, 0, 1e-9}),
+                below = o.label(p.point - Point3{0, 0, 1e-9});
+      CHECK(above != below);
+      if (above == 0 && distance(p.point, {-0.3, 0.05, 0.45}) < 0.15 + kS) cavity = true;
+    }
   }
-  CHECK(comps.size() == 4);
+  CHECK(per_comp.size() == 4);
+  for (const auto& [c, n] : per_comp) CHECK(n == 4);
   CHECK(cavity);
   // Extras are spread on the boundary.
   const auto more = o.initial_points(30);
@@ -167,8 +181,9 @@ TEST_CASE("label_image_oracle: initial points cover every component of every lab
   two.labels.assign(160, 0);
   two.labels[two.index(2, 1, 1)] = 7;
   two.labels[two.index(7, 2, 2)] = 7;
-  const auto tp = LabelImageOracle(two).initial_points(1);
-  CHECK(tp.size() == 2);
+  std::set<int> tc;
+  for (const auto& p : LabelImageOracle(two).initial_points(1)) tc.insert(p.component);
+  CHECK(tc.size() == 2);
 }
 
 TEST_CASE("label_image_oracle: invalid images are rejected") {
@@ -204,4 +219,30 @@ TEST_CASE("oracle: pair patch ids are stable and invertible") {
     }
   CHECK(ids.size() == 59 * 60 / 2);
   CHECK(patch_labels(pair_patch_id(46339, 46340)) == std::make_pair(46339, 46340));
+}
+
+TEST_CASE("label_image_oracle: intersect_all matches the label changes along a voxel row") {
+  const LabelImage im = make_image();
+  const LabelImageOracle o(im);
+  Intersection x[32];
+  for (std::size_t j = 0; j < 40; j += 3)
+    for (std::size_t k = 0; k < 40; k += 3) {
+      const double y = im.origin[1] + double(j) * kS, z = im.origin[2] + double(k) * kS;
+      // Changes along the row, the image border included.
+      std::size_t expect = 0;
+      int prev = 0;
+      for (std::size_t i = 0; i < 40; ++i) {
+        if (im.at(i, j, k) != prev) ++expect;
+        prev = im.at(i, j, k);
+      }
+      if (prev != 0) ++expect;
+      const std::size_t n = o.intersect_all({-1.5, y, z}, {1.5, y, z}, x, 32);
+      CHECK(n == expect);
+      for (std::size_t m = 0; m < std::min<std::size_t>(n, 32); ++m) {
+        // On a voxel face: (x - origin) / s + 1/2 is an integer.
+        const double u = (x[m].point.x - im.origin[0]) / kS + 0.5;
+        CHECK(std::abs(u - std::round(u)) < 1e-9);
+        if (m > 0) CHECK(x[m].label_before == x[m - 1].label_after);
+      }
+    }
 }

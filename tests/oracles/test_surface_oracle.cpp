@@ -3,6 +3,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <map>
 #include <random>
 #include <set>
 #include <sstream>
@@ -22,9 +23,11 @@ namespace {
 void add_cube(TriangleSurface& s, Point3 c, double h, bool outward = true) {
   const Index base = Index(s.vertices.size());
   for (int k = 0; k < 8; ++k)
-    s.vertices.push_back({c.x + ((k & 1) ? h : -h), c.y + ((k & 2) ? h : -h), c.z + ((k & 4) ? h : -h)});
+    s.vertices.push_back(
+        {c.x + ((k & 1) ? h : -h), c.y + ((k & 2) ? h : -h), c.z + ((k & 4) ? h : -h)});
   // Quads (counter-clockwise seen from outside).
-  const int quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  const int quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
+                           {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
   for (const auto& q : quads) {
     std::array<Index, 3> t1{base + Index(q[0]), base + Index(q[1]), base + Index(q[2])};
     std::array<Index, 3> t2{base + Index(q[0]), base + Index(q[2]), base + Index(q[3])};
@@ -71,10 +74,12 @@ std::string error_of(const TriangleSurface& s) {
 TEST_CASE("triangle_tests: exact segment-triangle classification") {
   const Point3 a{0, 0, 0}, b{1, 0, 0}, c{0, 1, 0};
   CHECK(segment_triangle({0.2, 0.2, -1}, {0.2, 0.2, 1}, a, b, c) == SegmentTriangle::Proper);
-  CHECK(segment_triangle({0.5, 0.5, -1}, {0.5, 0.5, 1}, a, b, c) == SegmentTriangle::Touch);  // edge
+  CHECK(segment_triangle({0.5, 0.5, -1}, {0.5, 0.5, 1}, a, b, c) ==
+        SegmentTriangle::Touch);                                                      // edge
   CHECK(segment_triangle({0, 0, -1}, {0, 0, 1}, a, b, c) == SegmentTriangle::Touch);  // vertex
   CHECK(segment_triangle({0.6, 0.6, -1}, {0.6, 0.6, 1}, a, b, c) == SegmentTriangle::Disjoint);
-  CHECK(segment_triangle({0.2, 0.2, 0}, {0.2, 0.2, 1}, a, b, c) == SegmentTriangle::Touch);  // end on it
+  CHECK(segment_triangle({0.2, 0.2, 0}, {0.2, 0.2, 1}, a, b, c) ==
+        SegmentTriangle::Touch);  // end on it
   CHECK(segment_triangle({-1, 0.2, 0}, {1, 0.2, 0}, a, b, c) == SegmentTriangle::Coplanar);
   CHECK(segment_triangle({-1, 2, 0}, {1, 2, 0}, a, b, c) == SegmentTriangle::Disjoint);
   CHECK(triangles_meet(a, b, c, {0.1, 0.1, -1}, {0.1, 0.1, 1}, {5, 5, 0}));
@@ -97,6 +102,35 @@ TEST_CASE("surface_oracle: inside test is exact on a cube, also on the planes of
         ++checked;
       }
   CHECK(checked > 1500);
+}
+
+TEST_CASE("surface_oracle: a label ray through an edge or a vertex is detected and re-shot") {
+  TriangleSurface s;
+  add_cube(s, {0, 0, 0}, 1.0);
+  for (const Point3 dir : {Point3{1, 0, 0}, Point3{0, 0, -1}, Point3{1, 1, 1}, Point3{1, 1, 0}}) {
+    CAPTURE(dir.x);
+    CAPTURE(dir.y);
+    CAPTURE(dir.z);
+    SurfaceOptions opt;
+    opt.first_ray_direction = dir;  // from the centre: through a face diagonal, a corner, an edge
+    const SurfaceOracle o(s, opt);
+    CHECK(o.label({0, 0, 0}) == 1);
+    CHECK(o.label({-0.5, -0.5, -0.5}) == 1);  // also through a corner along (1, 1, 1)
+    CHECK(o.label({-2, 0, 0}) == 0);
+    CHECK(o.label({0, -1.5, -1.5}) == 0);  // outside the box: no ray needed
+    CHECK(o.label({0.5, 0, 0}) == 1);
+    CHECK(o.label({0.999, 0.999, 0}) == 1);
+  }
+  // Outside points inside the box of a non-convex solid, with rays through vertices.
+  TriangleSurface two;
+  add_cube(two, {0, 0, 0}, 1.0);
+  add_cube(two, {3, 0, 0}, 1.0);
+  SurfaceOptions opt;
+  opt.first_ray_direction = Point3{1, 0, 0};
+  const SurfaceOracle o2(two, opt);
+  CHECK(o2.label({1.5, 0, 0}) == 0);  // between the cubes; the ray hits the second at a diagonal
+  CHECK(o2.label({0, 0, 0}) == 1);
+  CHECK(o2.label({3, 0, 0}) == 1);
 }
 
 TEST_CASE("surface_oracle: inside test is exact on an octahedron grid") {
@@ -122,9 +156,15 @@ TEST_CASE("surface_oracle: nested surfaces count the enclosing components") {
   CHECK(o.label({3, 0, 0}) == 0);
   CHECK(o.label({1e6, -1e6, 0}) == 0);
   const auto pts = o.initial_points(2);
-  std::set<int> comps;
-  for (const auto& p : pts) comps.insert(p.component);
+  std::map<int, int> comps;
+  for (const auto& p : pts) ++comps[p.component];
   CHECK(comps.size() == 2);
+  CHECK(comps[0] == 4);  // min_points_per_component on each, well spread
+  CHECK(comps[1] == 4);
+  for (const auto& p : pts) {
+    const double m = std::max({std::abs(p.point.x), std::abs(p.point.y), std::abs(p.point.z)});
+    CHECK((m == 2.0 || std::abs(p.point.x - 0.2) == 0.5 || std::abs(p.point.y - 0.1) == 0.5));
+  }
   // A segment from outside to the inner cube: first hit on the outer cube, labels 0 -> 1.
   const auto x = o.intersect({-3, 0.1, 0.05}, {0.2, 0.1, 0.05});
   REQUIRE(x.has_value());
@@ -228,11 +268,13 @@ TEST_CASE("surface_oracle: invalid input names the edge or triangle") {
   degenerate.vertices.push_back({1.5, 1.5, 1.5});
   const Index n = Index(degenerate.vertices.size());
   degenerate.triangles.push_back({n - 3, n - 2, n - 1});
-  CHECK(error_of(degenerate).find("triangle 12 is degenerate (collinear vertices") != std::string::npos);
+  CHECK(error_of(degenerate).find("triangle 12 is degenerate (collinear vertices") !=
+        std::string::npos);
 
   TriangleSurface bad_index = cube;
   bad_index.triangles[5][1] = 99;
-  CHECK(error_of(bad_index).find("triangle 5 has vertex index 99 out of range") != std::string::npos);
+  CHECK(error_of(bad_index).find("triangle 5 has vertex index 99 out of range") !=
+        std::string::npos);
 
   TriangleSurface overlap;
   add_cube(overlap, {0, 0, 0}, 1.0);
@@ -260,6 +302,20 @@ TEST_CASE("surface_oracle: invalid input names the edge or triangle") {
   add_cube(apart, {2.001, 0.5, 0}, 1.0);
   CHECK(error_of(apart).empty());
 
+  // Two cubes sharing one corner vertex (same index): a pinched, non-manifold vertex.
+  TriangleSurface pinched;
+  add_cube(pinched, {0, 0, 0}, 1.0);
+  add_cube(pinched, {2, 2, 2}, 1.0);
+  for (auto& t : pinched.triangles)
+    for (auto& v : t)
+      if (v == 8) v = 7;  // corner (-1,-1,-1) of the second cube is corner (1,1,1) of the first
+  CHECK(error_of(pinched).find("non-manifold vertex 7") != std::string::npos);
+  // The same with two vertices at one position: a self-intersection (they touch).
+  TriangleSurface touching_corner;
+  add_cube(touching_corner, {0, 0, 0}, 1.0);
+  add_cube(touching_corner, {2, 2, 2}, 1.0);
+  CHECK(error_of(touching_corner).find("self-intersection") != std::string::npos);
+
   // A fold: a face pushed through the opposite face (a tetrahedron-like spike through the
   // cube) - make one vertex of the cube cross the far face.
   TriangleSurface dent = cube;
@@ -273,8 +329,10 @@ TEST_CASE("surface_oracle: shared meshes validate, label and intersect consisten
     TriangleSurface s = io::read_obj(TESSERA_SHARED_DATA_DIR "/meshes/" + name);
     const auto t0 = std::chrono::steady_clock::now();
     const SurfaceOracle o(s);
-    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    MESSAGE(name << ": " << s.triangles.size() << " triangles, build + validation " << secs << " s");
+    const double secs =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    MESSAGE(name << ": " << s.triangles.size() << " triangles, build + validation " << secs
+                 << " s");
     CHECK(o.components() == 1);
     const auto pts = o.initial_points(16);
     CHECK(pts.size() == 16);
@@ -312,4 +370,40 @@ TEST_CASE("surface_oracle: shared meshes validate, label and intersect consisten
       CHECK(x->primitive < s.triangles.size());
     }
   }
+}
+
+TEST_CASE("surface_oracle: intersect_all counts each contact once, also at edges and vertices") {
+  TriangleSurface s;
+  add_cube(s, {0, 0, 0}, 1.0);
+  const SurfaceOracle o(s);
+  Intersection x[8];
+  // Proper crossings.
+  REQUIRE(o.intersect_all({-2, 0.3, 0.2}, {2, 0.3, 0.2}, x, 8) == 2);
+  CHECK(x[0].point.x == doctest::Approx(-1.0));
+  CHECK(x[1].point.x == doctest::Approx(1.0));
+  CHECK(x[0].label_before == 0);
+  CHECK(x[0].label_after == 1);
+  CHECK(x[1].label_before == 1);
+  CHECK(x[1].label_after == 0);
+  // Through two opposite cube edges (each shared by two triangles).
+  REQUIRE(o.intersect_all({-2, -2, 0.3}, {2, 2, 0.3}, x, 8) == 2);
+  CHECK(x[0].label_after == 1);
+  CHECK(x[1].label_after == 0);
+  // Through two opposite corners (each shared by several triangles).
+  REQUIRE(o.intersect_all({-2, -2, -2}, {2, 2, 2}, x, 8) == 2);
+  CHECK(x[0].point.x == doctest::Approx(-1.0));
+  CHECK(x[1].point.z == doctest::Approx(1.0));
+  // Nested cubes: four crossings with labels 0 1 2 1 0.
+  TriangleSurface nested;
+  add_cube(nested, {0, 0, 0}, 2.0);
+  add_cube(nested, {0, 0, 0}, 0.5);
+  const SurfaceOracle on(nested);
+  REQUIRE(on.intersect_all({-3, 0.1, 0.2}, {3, 0.1, 0.2}, x, 8) == 4);
+  const int labels[5] = {0, 1, 2, 1, 0};
+  for (int i = 0; i < 4; ++i) {
+    CHECK(x[i].label_before == labels[i]);
+    CHECK(x[i].label_after == labels[i + 1]);
+  }
+  CHECK(on.intersect_all({-3, 0.1, 0.2}, {3, 0.1, 0.2}, x, 1) == 4);
+  CHECK(x[0].point.x == doctest::Approx(-2.0));
 }

@@ -4,10 +4,12 @@
 // tests against Delaunay_triangulation_3 / Regular_triangulation_3's own symbolic perturbation,
 // and, where CGAL has no counterpart, against the mpq reference of tests/kernel).
 //
-// Per predicate: 10^6 random cases and 10^5 near-degenerate ones by default (exactly degenerate
-// lattice configurations, the same nudged by one ulp, rounding-degenerate ones, tiny and huge
-// magnitudes); TESSERA_FUZZ_SCALE=0.01 runs 1% of that. Prints a table of cases and
-// disagreements and fails on any disagreement.
+// Per predicate: 10^6 random cases and >= 10^5 near-degenerate ones by default: 1.5 10^5
+// degenerate configurations are drawn (exactly degenerate lattice configurations, the same
+// nudged by one ulp, rounding-degenerate ones, tiny and huge magnitudes) so that predicates
+// with a precondition (non-collinear, distinct points) still see >= 10^5.
+// TESSERA_FUZZ_SCALE=0.01 runs 1% of that. Prints a table of cases and disagreements and fails
+// on any disagreement.
 #include <doctest/doctest.h>
 
 #include <CGAL/Delaunay_triangulation_3.h>
@@ -90,25 +92,32 @@ std::map<std::string, Row>& rows() {
   return r;
 }
 
-void record(const char* name, bool degenerate, Sign ours, Sign ref, const std::string& input) {
+template <class Describe>
+void record(const char* name, bool degenerate, Sign ours, Sign ref, const Describe& input) {
   Row& r = rows()[name];
   (degenerate ? r.degenerate : r.random) += 1;
   if (ref == Sign::ZERO) ++r.zeros;
   if (ours != ref) {
     (degenerate ? r.degenerate_bad : r.random_bad) += 1;
     if (r.degenerate_bad + r.random_bad <= 3)
-      FAIL_CHECK(name << ": ours " << int(ours) << " reference " << int(ref) << " on " << input);
+      FAIL_CHECK(name << ": ours " << int(ours) << " reference " << int(ref) << " on " << input());
   }
 }
-#define CMP(name, deg, ours, ref, ...) record(name, deg, ours, ref, args(__VA_ARGS__))
+// The input is formatted only when reporting a disagreement.
+#define CMP(name, deg, ours, ref, ...) record(name, deg, ours, ref, [&] { return args(__VA_ARGS__); })
 
 void print_rows(const char* title, double seconds) {
   std::printf("%s (%.1f s)\n  %-46s %9s %6s %9s %6s %9s\n", title, seconds, "predicate", "random",
               "bad", "degen.", "bad", "ref==0");
-  for (const auto& [k, r] : rows())
+  long bad = 0;
+  for (const auto& [k, r] : rows()) {
     std::printf("  %-46s %9ld %6ld %9ld %6ld %9ld\n", k.c_str(), r.random, r.random_bad,
                 r.degenerate, r.degenerate_bad, r.zeros);
+    bad += r.random_bad + r.degenerate_bad;
+  }
   std::fflush(stdout);
+  CHECK(bad == 0);
+  CHECK(!rows().empty());
   rows().clear();
 }
 
@@ -311,7 +320,7 @@ TEST_CASE("predicates vs CGAL: 3D full-dimensional predicates (Epick + triangula
   const K k;
   ExposedDT dt;
   ExposedRT rt;
-  const long nr = count_of(1000000), nd = count_of(100000);
+  const long nr = count_of(1000000), nd = count_of(150000);
   const auto t0 = std::chrono::steady_clock::now();
   for (long it = 0; it < nr + nd; ++it) {
     const bool deg = it >= nr;
@@ -356,7 +365,7 @@ TEST_CASE("predicates vs CGAL: coplanar predicates") {
   const K k;
   ExposedDT dt;
   ExposedRT rt;
-  const long nr = count_of(1000000), nd = count_of(100000);
+  const long nr = count_of(1000000), nd = count_of(150000);
   const auto t0 = std::chrono::steady_clock::now();
   for (long it = 0; it < nr + nd; ++it) {
     const bool deg = it >= nr;
@@ -394,7 +403,7 @@ TEST_CASE("predicates vs CGAL: 4D predicates (Epick_d; perturbation and 3-flats 
   const auto orient = k.orientation_d_object();
   const auto sos = k.side_of_oriented_sphere_d_object();
   const auto pow = k.power_side_of_power_sphere_d_object();
-  const long nr = count_of(1000000), nd = count_of(100000);
+  const long nr = count_of(1000000), nd = count_of(150000);
   const auto t0 = std::chrono::steady_clock::now();
   long mpq_calls = 0;
   for (long it = 0; it < nr + nd; ++it) {
@@ -403,9 +412,9 @@ TEST_CASE("predicates vs CGAL: 4D predicates (Epick_d; perturbation and 3-flats 
     CP4 P[6];
     for (int i = 0; i < 6; ++i) P[i] = cp4(v[std::size_t(i)]);
     const Point4 &a = v[0], &b = v[1], &c = v[2], &d = v[3], &e = v[4], &f = v[5];
-    const Sign o = sg(orient(P, P + 5));
+    const Sign o = sg(orient(&P[0], &P[0] + 5));
     CMP("orient4d", deg, orient4d(a, b, c, d, e), o, a, b, c, d, e);
-    const Sign s = sg(sos(P, P + 5, P[5]));
+    const Sign s = sg(sos(&P[0], &P[0] + 5, P[5]));
     CMP("insphere4", deg, insphere4(a, b, c, d, e, f), s, a, b, c, d, e, f);
     std::vector<double> w(6, 0.0);
     if (g.coin())
@@ -414,7 +423,7 @@ TEST_CASE("predicates vs CGAL: 4D predicates (Epick_d; perturbation and 3-flats 
     CWP4 W[6];
     const WeightedPoint4* wv[6] = {&wa, &wb, &wc, &wd, &we, &wf};
     for (int i = 0; i < 6; ++i) W[i] = cwp4(*wv[i]);
-    const Sign pw = sg(pow(W, W + 5, W[5]));
+    const Sign pw = sg(pow(&W[0], &W[0] + 5, W[5]));
     CMP("power_test4", deg, power_test4(wa, wb, wc, wd, we, wf), pw, wa, wb, wc, wd, we, wf);
     if (o != Sign::ZERO && distinct4(v)) {
       // Perturbation changes only exactly-zero answers; those go to the mpq reference.
@@ -439,7 +448,7 @@ TEST_CASE("predicates vs CGAL: 4D predicates (Epick_d; perturbation and 3-flats 
     for (int i = 0; i < 4; ++i) F[i] = cp4(u[std::size_t(i)]);
     F[4] = cp4(x);
     F[5] = cp4(u[4]);
-    const Sign fo = sg(orient(F, F + 5));
+    const Sign fo = sg(orient(&F[0], &F[0] + 5));
     const Point4 &p = u[0], &q = u[1], &r = u[2], &s4 = u[3], &t = u[4];
     // cohyperplanar_orient: only "ZERO iff coplanar" is specified; the sign is checked for
     // coherence against the orientation seen from the normal.
@@ -449,18 +458,18 @@ TEST_CASE("predicates vs CGAL: 4D predicates (Epick_d; perturbation and 3-flats 
     if (fo == Sign::ZERO) continue;
     {
       CP4 G[5] = {F[1], F[0], cp4(t), F[3], F[4]};
-      const Sign fo2 = sg(orient(G, G + 5));
+      const Sign fo2 = sg(orient(&G[0], &G[0] + 5));
       if (fo2 != Sign::ZERO)
         CMP("cohyperplanar_orient coherence", deg, co * cohyperplanar_orient(q, p, t, s4), fo * fo2, p, q, r, s4, t);
     }
-    const Sign bs = sg(sos(F, F + 5, F[5])) * fo;
+    const Sign bs = sg(sos(&F[0], &F[0] + 5, F[5])) * fo;
     CMP("cohyperplanar_side_of_bounded_sphere", deg, cohyperplanar_side_of_bounded_sphere(p, q, r, s4, t), bs, p, q, r, s4, t);
     std::vector<double> fw(5, 0.0);
     if (g.coin())
       for (double& y : fw) y = deg ? double(g.integer(0, 3)) : g.uniform(0, 0.3);
     const WeightedPoint4 fp{p, fw[0]}, fq{q, fw[1]}, fr{r, fw[2]}, fs{s4, fw[3]}, ft{t, fw[4]};
     CWP4 FW[6] = {cwp4(fp), cwp4(fq), cwp4(fr), cwp4(fs), cwp4(WeightedPoint4{x, 0.0}), cwp4(ft)};
-    const Sign ps = sg(pow(FW, FW + 5, FW[5])) * fo;
+    const Sign ps = sg(pow(&FW[0], &FW[0] + 5, FW[5])) * fo;
     CMP("cohyperplanar_power_test", deg, cohyperplanar_power_test(fp, fq, fr, fs, ft), ps, fp, fq, fr, fs, ft);
     if (distinct4(u)) {
       Sign ref = bs;

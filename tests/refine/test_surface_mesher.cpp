@@ -18,7 +18,7 @@ namespace {
 double scale() {
   const char* s = std::getenv("TESSERA_TEST_SCALE");
   const double v = s ? std::atof(s) : 1.0;
-  return v > 0 ? v : 1.0;
+  return v > 1 ? v : 1.0;  // never coarser than the defaults (topology needs them)
 }
 
 refine::MeshOptions surface_options(double size) {

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <map>
 #include <set>
@@ -23,7 +24,7 @@ namespace {
 double scale() {
   const char* s = std::getenv("TESSERA_TEST_SCALE");
   const double v = s ? std::atof(s) : 1.0;
-  return v > 0 ? v : 1.0;
+  return v > 1 ? v : 1.0;  // never coarser than the defaults (topology needs them)
 }
 
 refine::MeshOptions volume_options(double size) {
@@ -151,4 +152,24 @@ TEST_CASE("volume_mesher: radius-edge only (no cell size) still terminates and h
   opt.cell.size = INFINITY;  // for the check only
   check_volume_mesh(r, opt);
   CHECK(r.surface_stats.euler_characteristic == -2);
+}
+
+TEST_CASE("volume_mesher: results do not depend on scale and position") {
+  // The same off-centre ball at three scales: same topology, same relative volume.
+  std::vector<double> volumes;
+  for (double s : {1e-3, 1.0, 1e3}) {
+    CAPTURE(s);
+    oracles::ImplicitOptions io;
+    io.bounding_sphere = {{5 * s, -3 * s, 2 * s}, 1.6 * s};
+    char expr[256];
+    std::snprintf(expr, sizeof expr, "((x-%.17g)^2+(y+%.17g)^2+(z-%.17g)^2)/%.17g^2-1", 5 * s, 3 * s,
+                  2 * s, s);
+    const auto oracle = oracles::ImplicitOracle::from_expression(expr, io);
+    auto opt = volume_options(0.15 * s);
+    const auto r = refine::mesh_domain(oracle, opt);
+    check_volume_mesh(r, opt);
+    CHECK(r.surface_stats.euler_characteristic == 2);
+    volumes.push_back(r.volume_measure / (s * s * s));
+  }
+  for (double v : volumes) CHECK(v == doctest::Approx(4.0 * M_PI / 3.0).epsilon(0.03));
 }

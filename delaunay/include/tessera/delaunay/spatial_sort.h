@@ -10,10 +10,10 @@
 /// randomness between rounds keeps the expected work of randomized incremental construction; the
 /// curve order inside a round keeps point location short and memory access local.
 ///
-/// The Hilbert index is computed on a 2^b grid over the bounding box (b = 63 / D bits per axis:
-/// 21 in 3D, 15 in 4D) with Skilling's transpose algorithm ("Programming the Hilbert curve", AIP
-/// Conf. Proc. 707, 2004), then points are sorted by key. Shared by Triangulation3 and
-/// Triangulation4.
+/// The Hilbert index is computed on a 2^b grid over the bounding box with Skilling's transpose
+/// algorithm ("Programming the Hilbert curve", AIP Conf. Proc. 707, 2004), b = ceil(log2(n) / D)
+/// + 3 bits per axis (about 2^(3D) grid cells per point; at most 63 / D), then each round is
+/// sorted by key (LSD radix sort, 11-bit digits). Shared by Triangulation3 and Triangulation4.
 
 #include <cstddef>
 #include <cstdint>

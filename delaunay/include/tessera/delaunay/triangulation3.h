@@ -104,7 +104,8 @@ struct Triangulation3Stats {
   std::uint64_t exact_walk_restarts = 0;  ///< inexact walks that hit their step bound
   std::uint64_t orient_calls = 0, orient_filter_failures = 0;    ///< in-line filter of orient3d
   std::uint64_t insphere_calls = 0, insphere_filter_failures = 0;  ///< in-line filter of insphere
-  std::uint64_t power_calls = 0;  ///< power tests (kernel filter; see predicate_stats)
+  std::uint64_t insphere_perturbed = 0;  ///< decided by perturbation on the small-integer path
+  std::uint64_t power_calls = 0, power_filter_failures = 0;  ///< in-line filter of power_test3
 };
 
 /// Result of validate(): `ok` and, if not, what failed first (one line each, at most a few).
@@ -343,6 +344,10 @@ class Triangulation3 {
   void rebuild_vertex_cells_();
   /// incident_cells() from a known cell `start` containing v.
   void incident_cells_from_(Index v, Index start, std::vector<Index>& out) const;
+  /// Resets to an empty triangulation of kind `k`, keeping the capacities of the arrays (the
+  /// auxiliary triangulation of removal). Defined in triangulation3_remove.cpp: whoever adds a
+  /// field to this class adds its reset there.
+  void reset_(Kind k);
   /// Appends a vertex slot for (p, w) with state `s`; returns its id.
   Index add_vertex_(const Point3& p, double w, VertexState s);
   /// Allocates a cell id (free list, else append); its content is garbage.
@@ -382,6 +387,9 @@ class Triangulation3 {
   Index random_cell_hint_() const;
   /// orient3d with the in-line filter of triangulation3_filters.h and the kernel fallback.
   Sign orient_(const Point3& a, const Point3& b, const Point3& c, const Point3& d) const;
+  /// insphere_perturbed with the in-line filter, a small-integer exact path and the kernel.
+  Sign insphere_(const Point3& a, const Point3& b, const Point3& c, const Point3& d,
+                 const Point3& e) const;
 };
 
 }  // namespace tessera::delaunay

@@ -57,6 +57,7 @@ struct Triangulation4Stats {
   std::size_t pending = 0;        ///< points waiting for a full-dimensional start
   std::size_t finite_cells = 0;   ///< 4-simplices without the infinite vertex
   std::size_t cells = 0;          ///< all cells, infinite ones included
+  std::size_t memory_bytes = 0;   ///< heap bytes held by the triangulation's arrays (capacity)
 };
 
 /// Result of Triangulation4::validate().
@@ -186,9 +187,9 @@ class Triangulation4 {
 
   // ---- Voronoi dual -----------------------------------------------------------------------------
 
-  /// Circumcenter of finite cell c (orthocenter, i.e. center of the orthogonal sphere, when
-  /// weighted), in double precision (Gaussian elimination with partial pivoting on the 4x4
-  /// system 2 (p_i - p_0) . (x - p_0) = |p_i - p_0|^2 - w_i + w_0).
+  /// Circumcenter of finite cell c (orthocenter, i.e. center of the sphere orthogonal to the five
+  /// weighted points, when weighted), from kernel::circumsphere / kernel::orthosphere (double,
+  /// recomputed exactly and rounded once when ill-conditioned).
   Point4 circumcenter(Index c) const;
 
   /// Dual Voronoi edge of facet `facet` (which must not contain the infinite vertex).

@@ -3,8 +3,9 @@
 /// \file
 /// STL (`.stl`) triangle soups, ASCII and binary, welded into an indexed surface.
 /// Read: binary when the size is exactly 84 + 50 * (triangle count at byte 80), or when the file
-/// does not start with `solid`, or holds a NUL byte; ASCII otherwise (`solid` ... `facet normal` ... `outer loop`,
-/// three `vertex x y z`, `endloop`, `endfacet` ... `endsolid`, several solids allowed).
+/// does not start with `solid`, or holds a NUL byte; ASCII otherwise (`solid` ... `facet normal`
+/// ... `outer loop`, three `vertex x y z`, `endloop`, `endfacet` ... `endsolid`, several solids
+/// allowed, keywords case-insensitive).
 /// Vertices are welded exactly: two corners are one vertex iff their coordinates compare equal
 /// (so -0 and +0 weld). Normals and the binary attribute word are ignored. Patches are empty.
 /// Write: binary (float32, normals from the double cross product) or ASCII (shortest round-trip

@@ -38,10 +38,11 @@
 /// itself it is that times R / |c_j| (large only for coordinates near 0 relative to the
 /// simplex' size). Subnormal outputs may be off by one subnormal ulp.
 ///
-/// Cost: the double stage is ~2x a plain double circumcenter (it evaluates the permanents too);
-/// the exact stage costs microseconds and is taken for nearly flat or badly shaped simplices
-/// (never for jittered-regular tetrahedra, ~45% of random 4-point tetrahedra). Counters:
-/// construction_stats().
+/// Cost (tetrahedron, -O3, this machine): ~45 ns on the double stage, ~5x a bare double
+/// circumcenter formula (permanents, bounds and checks); the exact stage costs 5-15 us and is
+/// taken for nearly flat or badly shaped simplices: never for jittered-regular tetrahedra (2% of
+/// jittered-regular 4-simplices), ~43% of random 4-point tetrahedra, ~90% of random 4-simplices.
+/// Counters: construction_stats().
 ///
 /// ## Degenerate and bad input
 /// Non-finite coordinates or weights, an exactly flat simplex (collinear triangle, coplanar

@@ -64,9 +64,19 @@ struct alignas(64) ThreadPredicateCounters {
   std::atomic<std::uint64_t> v[std::size_t(PredicateId::count)][4];
 };
 
+// The initial-exec TLS model turns the access into one %fs-relative load even in the -fPIC code
+// of the static library (valid: tessera_kernel is never dlopen'ed). It is left to the compiler
+// under AddressSanitizer: with -fsanitize=undefined GCC 12 tests the flags of the `add %fs:0`
+// of an initial-exec access, which the linker's TLS relaxation rewrites into a flag-less `lea`,
+// giving a spurious "load of null pointer" report. Define TESSERA_NO_TLS_IE to opt out elsewhere.
+#if defined(__SANITIZE_ADDRESS__) || defined(TESSERA_NO_TLS_IE)
+#define TESSERA_TLS_MODEL
+#else
+#define TESSERA_TLS_MODEL [[gnu::tls_model("initial-exec")]]
+#endif
+
 /// This thread's block, nullptr before its first predicate call.
-[[gnu::tls_model("initial-exec")]] extern thread_local ThreadPredicateCounters*
-    tl_predicate_counters;
+TESSERA_TLS_MODEL extern thread_local ThreadPredicateCounters* tl_predicate_counters;
 
 /// Allocates (or recycles) and registers this thread's block; called once per thread.
 [[gnu::cold, gnu::noinline]] ThreadPredicateCounters* register_predicate_thread();

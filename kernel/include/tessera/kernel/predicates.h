@@ -12,7 +12,25 @@
 /// CGAL's scheme: points perturbed in lexicographic order of their coordinates), so that the
 /// answer is never ZERO on distinct points and flips sign with the parity of a permutation.
 ///
+/// Perturbation in detail (exact.cpp): the lift |x_i|^2 - w_i of point i becomes
+/// |x_i|^2 - w_i + eps^rank(i), rank 1 for the lexicographically largest point (for weighted points
+/// this is a perturbation of the weights, w_i - eps^rank(i)); the sign of the perturbed determinant
+/// is that of the first non-vanishing coefficient, which is a lower-dimensional orientation. The 4D
+/// functions use the same scheme with one more row, and the coplanar / cohyperplanar ones the same
+/// scheme with an unperturbed auxiliary apex off the flat (see "how a triangulation calls the
+/// perturbed predicates" below). Checked against CGAL 5.5's Delaunay_triangulation_3::
+/// side_of_sphere and Regular_triangulation_3::side_of_power_sphere with perturbation on.
+///
 /// NaN or infinite coordinates (or weights) throw tessera::InvalidInput; they are never evaluated.
+/// The NaN/inf check costs nothing on the fast path: such input makes the filter undecided, and
+/// the exact stage checks finiteness before anything else.
+///
+/// Cost: orient3d / insphere / power_test3 and the 4D ones are inline (filter + one relaxed
+/// per-thread counter); the exact stage is out of line and cold. Inputs whose coordinates (and
+/// weights) are small integers, the usual degenerate test input, are evaluated exactly in double
+/// before GMP is tried (predicates.cpp, "stage 1b"), perturbation included. Statistics:
+/// predicate_stats.h (`exact` counts both exact evaluations, `filter_failures` the calls the
+/// filter left undecided).
 ///
 /// Sign conventions (the anatomy header delaunay/anatomy.h relies on them):
 /// - orient3d(a,b,c,d) = sign det[b-a; c-a; d-a]: POSITIVE when d lies on the side of plane abc
@@ -40,7 +58,8 @@ namespace tessera::kernel {
 inline Sign orient3d(const Point3& a, const Point3& b, const Point3& c, const Point3& d);
 
 /// Side of e with respect to the oriented sphere through a, b, c, d (see convention above).
-inline Sign insphere(const Point3& a, const Point3& b, const Point3& c, const Point3& d, const Point3& e);
+inline Sign insphere(const Point3& a, const Point3& b, const Point3& c, const Point3& d,
+                     const Point3& e);
 
 /// insphere() made total by symbolic perturbation. Precondition: a..e pairwise distinct and
 /// orient3d(a,b,c,d) != ZERO. Never returns ZERO.
@@ -73,7 +92,8 @@ Sign coplanar_orient(const Point3& p, const Point3& q, const Point3& r);
 Sign coplanar_orient(const Point3& p, const Point3& q, const Point3& r, const Point3& s);
 
 /// For coplanar p, q, r, s with p, q, r not collinear: POSITIVE if s is inside the circle through
-/// p, q, r, ZERO on it, NEGATIVE outside (CGAL's `coplanar_side_of_bounded_circle`).
+/// p, q, r, ZERO on it, NEGATIVE outside (CGAL's `coplanar_side_of_bounded_circle`). Independent
+/// of the order of p, q, r. If s is not exactly coplanar the answer is unspecified.
 Sign coplanar_side_of_bounded_circle(const Point3& p, const Point3& q, const Point3& r,
                                      const Point3& s);
 
@@ -84,9 +104,9 @@ Sign coplanar_side_of_bounded_circle_perturbed(const Point3& p, const Point3& q,
 
 /// Weighted analogue for coplanar weighted points (CGAL's
 /// `power_side_of_bounded_power_circle_3`): POSITIVE when s is in conflict with the power circle
-/// of p, q, r.
-Sign coplanar_power_test(const WeightedPoint3& p, const WeightedPoint3& q,
-                         const WeightedPoint3& r, const WeightedPoint3& s);
+/// of p, q, r. Independent of the order of p, q, r; unspecified if s is not exactly coplanar.
+Sign coplanar_power_test(const WeightedPoint3& p, const WeightedPoint3& q, const WeightedPoint3& r,
+                         const WeightedPoint3& s);
 
 /// coplanar_power_test() made total by perturbation, consistent with power_test3_perturbed.
 Sign coplanar_power_test_perturbed(const WeightedPoint3& p, const WeightedPoint3& q,
@@ -108,12 +128,13 @@ Sign side_of_diametric_sphere(const Point3& p, const Point3& q, const Point3& r,
 // ---- 4D ---------------------------------------------------------------------------------------
 
 /// sign det[b-a; c-a; d-a; e-a].
-inline Sign orient4d(const Point4& a, const Point4& b, const Point4& c, const Point4& d, const Point4& e);
+inline Sign orient4d(const Point4& a, const Point4& b, const Point4& c, const Point4& d,
+                     const Point4& e);
 
 /// POSITIVE when f is inside the 3-sphere through a..e and orient4d(a..e) is POSITIVE; flips with
 /// orientation. ZERO when cospherical.
-inline Sign insphere4(const Point4& a, const Point4& b, const Point4& c, const Point4& d, const Point4& e,
-                      const Point4& f);
+inline Sign insphere4(const Point4& a, const Point4& b, const Point4& c, const Point4& d,
+                      const Point4& e, const Point4& f);
 
 /// insphere4() made total by lexicographic symbolic perturbation. Preconditions as in 3D.
 inline Sign insphere4_perturbed(const Point4& a, const Point4& b, const Point4& c, const Point4& d,
@@ -136,14 +157,16 @@ Sign compare_lexicographic(const Point4& a, const Point4& b);
 Sign cohyperplanar_orient(const Point4& p, const Point4& q, const Point4& r, const Point4& s);
 
 /// For p..t in one 3-flat with p..s affinely independent: POSITIVE if t is inside the sphere
-/// through p..s (within the flat), ZERO on it, NEGATIVE outside.
+/// through p..s (within the flat), ZERO on it, NEGATIVE outside. Independent of the order of
+/// p..s; unspecified if t is not exactly in the 3-flat of p..s.
 Sign cohyperplanar_side_of_bounded_sphere(const Point4& p, const Point4& q, const Point4& r,
                                           const Point4& s, const Point4& t);
 /// Perturbed version, consistent with insphere4_perturbed.
 Sign cohyperplanar_side_of_bounded_sphere_perturbed(const Point4& p, const Point4& q,
                                                     const Point4& r, const Point4& s,
                                                     const Point4& t);
-/// Weighted analogue in a 3-flat (POSITIVE = t in conflict with the power sphere of p..s).
+/// Weighted analogue in a 3-flat (POSITIVE = t in conflict with the power sphere of p..s);
+/// same preconditions.
 Sign cohyperplanar_power_test(const WeightedPoint4& p, const WeightedPoint4& q,
                               const WeightedPoint4& r, const WeightedPoint4& s,
                               const WeightedPoint4& t);
@@ -184,10 +207,18 @@ Sign cohyperplanar_power_test_perturbed(const WeightedPoint4& p, const WeightedP
 // cohyperplanar_power_test_perturbed). For the cell written (inf, a, b, c, d):
 // o = orient4d(p, a, b, c, d).
 //
+// Do not mix this with CGAL's dD Delaunay_triangulation rule for o == ZERO ("conflict iff the
+// finite neighbour across the hull facet is in conflict"): there the neighbour's real apex takes
+// part in the perturbation with its own lexicographic rank, here the apex is unperturbed (as if it
+// were the lexicographically smallest point; tests/kernel/test_perturbation.cpp checks exactly
+// this identity), so the two rules can differ on degenerate input. Our finite-cell rule is the
+// same as CGAL dD's perturbed_side_of_positive_sphere, term by term.
+//
 // Degenerate preconditions (duplicate points, a flat finite cell, collinear facet vertices) are
 // caller bugs: the perturbed tests may then return ZERO.
 
-// ---- inline fast paths ---------------------------------------------------------------------------
+// ---- inline fast paths
+// ---------------------------------------------------------------------------
 
 namespace detail {
 // Out-of-line cold paths: count the filter failure, run the exact stage (and perturbation).
@@ -213,7 +244,8 @@ inline void count_call(PredicateId id) { count(id, CounterKind::calls); }
 inline Sign orient3d(const Point3& a, const Point3& b, const Point3& c, const Point3& d) {
   detail::count_call(PredicateId::orient3d);
   const int s = filter::orient3d(a, b, c, d);
-  if (s != 0) [[likely]] return static_cast<Sign>(s);
+  if (s != 0) [[likely]]
+    return static_cast<Sign>(s);
   return detail::orient3d_slow(a, b, c, d);
 }
 
@@ -221,7 +253,8 @@ inline Sign insphere(const Point3& a, const Point3& b, const Point3& c, const Po
                      const Point3& e) {
   detail::count_call(PredicateId::insphere);
   const int s = filter::insphere(a, b, c, d, e);
-  if (s != 0) [[likely]] return static_cast<Sign>(s);
+  if (s != 0) [[likely]]
+    return static_cast<Sign>(s);
   return detail::insphere_slow(a, b, c, d, e, false);
 }
 
@@ -229,7 +262,8 @@ inline Sign insphere_perturbed(const Point3& a, const Point3& b, const Point3& c
                                const Point3& e) {
   detail::count_call(PredicateId::insphere);
   const int s = filter::insphere(a, b, c, d, e);
-  if (s != 0) [[likely]] return static_cast<Sign>(s);
+  if (s != 0) [[likely]]
+    return static_cast<Sign>(s);
   return detail::insphere_slow(a, b, c, d, e, true);
 }
 
@@ -237,7 +271,8 @@ inline Sign power_test3(const WeightedPoint3& a, const WeightedPoint3& b, const 
                         const WeightedPoint3& d, const WeightedPoint3& e) {
   detail::count_call(PredicateId::power_test3);
   const int s = filter::power_test3(a, b, c, d, e);
-  if (s != 0) [[likely]] return static_cast<Sign>(s);
+  if (s != 0) [[likely]]
+    return static_cast<Sign>(s);
   return detail::power_test3_slow(a, b, c, d, e, false);
 }
 
@@ -246,7 +281,8 @@ inline Sign power_test3_perturbed(const WeightedPoint3& a, const WeightedPoint3&
                                   const WeightedPoint3& e) {
   detail::count_call(PredicateId::power_test3);
   const int s = filter::power_test3(a, b, c, d, e);
-  if (s != 0) [[likely]] return static_cast<Sign>(s);
+  if (s != 0) [[likely]]
+    return static_cast<Sign>(s);
   return detail::power_test3_slow(a, b, c, d, e, true);
 }
 
@@ -254,7 +290,8 @@ inline Sign orient4d(const Point4& a, const Point4& b, const Point4& c, const Po
                      const Point4& e) {
   detail::count_call(PredicateId::orient4d);
   const int s = filter::orient4d(a, b, c, d, e);
-  if (s != 0) [[likely]] return static_cast<Sign>(s);
+  if (s != 0) [[likely]]
+    return static_cast<Sign>(s);
   return detail::orient4d_slow(a, b, c, d, e);
 }
 
@@ -262,7 +299,8 @@ inline Sign insphere4(const Point4& a, const Point4& b, const Point4& c, const P
                       const Point4& e, const Point4& f) {
   detail::count_call(PredicateId::insphere4);
   const int s = filter::insphere4(a, b, c, d, e, f);
-  if (s != 0) [[likely]] return static_cast<Sign>(s);
+  if (s != 0) [[likely]]
+    return static_cast<Sign>(s);
   return detail::insphere4_slow(a, b, c, d, e, f, false);
 }
 
@@ -270,7 +308,8 @@ inline Sign insphere4_perturbed(const Point4& a, const Point4& b, const Point4& 
                                 const Point4& e, const Point4& f) {
   detail::count_call(PredicateId::insphere4);
   const int s = filter::insphere4(a, b, c, d, e, f);
-  if (s != 0) [[likely]] return static_cast<Sign>(s);
+  if (s != 0) [[likely]]
+    return static_cast<Sign>(s);
   return detail::insphere4_slow(a, b, c, d, e, f, true);
 }
 
@@ -278,7 +317,8 @@ inline Sign power_test4(const WeightedPoint4& a, const WeightedPoint4& b, const 
                         const WeightedPoint4& d, const WeightedPoint4& e, const WeightedPoint4& f) {
   detail::count_call(PredicateId::power_test4);
   const int s = filter::power_test4(a, b, c, d, e, f);
-  if (s != 0) [[likely]] return static_cast<Sign>(s);
+  if (s != 0) [[likely]]
+    return static_cast<Sign>(s);
   return detail::power_test4_slow(a, b, c, d, e, f, false);
 }
 
@@ -287,7 +327,8 @@ inline Sign power_test4_perturbed(const WeightedPoint4& a, const WeightedPoint4&
                                   const WeightedPoint4& e, const WeightedPoint4& f) {
   detail::count_call(PredicateId::power_test4);
   const int s = filter::power_test4(a, b, c, d, e, f);
-  if (s != 0) [[likely]] return static_cast<Sign>(s);
+  if (s != 0) [[likely]]
+    return static_cast<Sign>(s);
   return detail::power_test4_slow(a, b, c, d, e, f, true);
 }
 

@@ -73,9 +73,14 @@
 /// The tests (tests/kernel/test_filter_bounds.cpp) check each filter against the exact stage on
 /// adversarial near-degenerate input: a filter may defer but must never give a wrong sign.
 
-#include "tessera/kernel/point.h"
-
 #include <cmath>
+
+
+/// Forces inlining of the filters into their callers: a filter that is called (struct return
+/// through memory) or compiled with data-dependent branches costs several times its arithmetic.
+#define TESSERA_FILTER_INLINE inline __attribute__((always_inline))
+
+#include "tessera/kernel/point.h"
 
 namespace tessera::kernel::filter {
 
@@ -99,17 +104,32 @@ inline constexpr double kDistLo = 1e-290, kDistHi = 1e300;
 inline constexpr double kDiametricC = 1621 * kU;
 inline constexpr double kDiametricLo = 1e-48, kDiametricHi = 1e50;
 
-/// max(|a|, |b|) without branches (NaN may be dropped: the determinant carries NaN instead).
-inline double amax(double a, double b) {
-  a = std::fabs(a);
-  b = std::fabs(b);
+/// max(a, b) and min(a, b) as single maxsd/minsd instructions: never a data-dependent branch
+/// (GCC 12 -O3 turns some of these selects into unpredictable jumps, and the SSE intrinsics add
+/// lane-clearing moves). NaN may be dropped: the determinant carries NaN instead.
+TESSERA_FILTER_INLINE double vmax(double a, double b) {
+#if defined(__SSE2__) && defined(__GNUC__)
+  asm("maxsd %1, %0" : "+x"(a) : "xm"(b));  // a = a > b ? a : b
+  return a;
+#else
   return a > b ? a : b;
+#endif
 }
+TESSERA_FILTER_INLINE double vmin(double a, double b) {
+#if defined(__SSE2__) && defined(__GNUC__)
+  asm("minsd %1, %0" : "+x"(a) : "xm"(b));  // a = a < b ? a : b
+  return a;
+#else
+  return a < b ? a : b;
+#endif
+}
+/// max(|a|, |b|).
+TESSERA_FILTER_INLINE double amax(double a, double b) { return vmax(std::fabs(a), std::fabs(b)); }
 
 /// Certified sign of det, or 0 when |det| <= eps or the input is out of range (`ok` false).
 /// Branch-free: the sign of a random determinant is unpredictable, a branch on it would cost a
 /// misprediction per call; the caller's single test `!= 0` is almost always taken.
-inline int decide(double det, double eps, bool ok) {
+TESSERA_FILTER_INLINE int decide(double det, double eps, bool ok) {
   const int s = int(det > eps) - int(det < -eps);
   return s & -int(ok);
 }
@@ -122,23 +142,24 @@ struct FilterValue {
 };
 
 /// Raw evaluation behind orient2d(): det = (q-p)_i (r-p)_j - (q-p)_j (r-p)_i.
-inline FilterValue orient2d_value(const Point3& p, const Point3& q, const Point3& r, int i, int j) {
+TESSERA_FILTER_INLINE FilterValue orient2d_value(const Point3& p, const Point3& q, const Point3& r, int i, int j) {
   const double ux = q[i] - p[i], uy = q[j] - p[j];
   const double vx = r[i] - p[i], vy = r[j] - p[j];
   const double mx = amax(ux, vx), my = amax(uy, vy);
   const double det = ux * vy - uy * vx;
-  const double lo = mx < my ? mx : my, hi = mx < my ? my : mx;
+  const double lo = vmin(mx, my), hi = vmax(mx, my);
   return FilterValue{det, kOrient2dC * mx * my, bool((lo >= kOrient2dLo) & (hi <= kOrient2dHi))};
 }
 
 /// orient2d of p, q, r projected on coordinates (i, j).
-inline int orient2d(const Point3& p, const Point3& q, const Point3& r, int i, int j) {
+TESSERA_FILTER_INLINE int orient2d(const Point3& p, const Point3& q, const Point3& r, int i, int j) {
   const FilterValue v = orient2d_value(p, q, r, i, j);
   return decide(v.det, v.eps, v.ok);
 }
 
 /// Raw evaluation behind orient3d() (determinant).
-inline FilterValue orient3d_value(const Point3& a, const Point3& b, const Point3& c, const Point3& d) {
+TESSERA_FILTER_INLINE FilterValue orient3d_value(const Point3& a, const Point3& b, const Point3& c,
+                                  const Point3& d) {
   const double bax = b.x - a.x, bay = b.y - a.y, baz = b.z - a.z;
   const double cax = c.x - a.x, cay = c.y - a.y, caz = c.z - a.z;
   const double dax = d.x - a.x, day = d.y - a.y, daz = d.z - a.z;
@@ -150,21 +171,19 @@ inline FilterValue orient3d_value(const Point3& a, const Point3& b, const Point3
   const double my = amax(amax(bay, cay), day);
   const double mz = amax(amax(baz, caz), daz);
   const double eps = kOrient3dC * mx * my * mz;
-  double lo = mx < my ? mx : my;
-  lo = lo < mz ? lo : mz;
-  double hi = mx > my ? mx : my;
-  hi = hi > mz ? hi : mz;
+  const double lo = vmin(vmin(mx, my), mz);
+  const double hi = vmax(vmax(mx, my), mz);
   return FilterValue{det, eps, bool((lo >= kOrient3dLo) & (hi <= kOrient3dHi))};
 }
 /// orient3d(a,b,c,d) = sign det[b-a; c-a; d-a].
-inline int orient3d(const Point3& a, const Point3& b, const Point3& c, const Point3& d) {
+TESSERA_FILTER_INLINE int orient3d(const Point3& a, const Point3& b, const Point3& c, const Point3& d) {
   const FilterValue v = orient3d_value(a, b, c, d);
   return decide(v.det, v.eps, v.ok);
 }
 
 namespace impl {
 /// Shared core of insphere / power_test3: rows a..d translated by e, lifts given.
-inline double sphere3_det(double ax, double ay, double az, double al, double bx, double by,
+TESSERA_FILTER_INLINE double sphere3_det(double ax, double ay, double az, double al, double bx, double by,
                           double bz, double bl, double cx, double cy, double cz, double cl,
                           double dx, double dy, double dz, double dl) {
   const double ab = ax * by - bx * ay;
@@ -181,9 +200,10 @@ inline double sphere3_det(double ax, double ay, double az, double al, double bx,
 }
 }  // namespace impl
 
-/// Raw evaluation behind insphere() (det4 of the rows (x - e, |x - e|^2), a..d; the answer is -sign).
-inline FilterValue insphere_value(const Point3& a, const Point3& b, const Point3& c, const Point3& d,
-                    const Point3& e) {
+/// Raw evaluation behind insphere() (det4 of the rows (x - e, |x - e|^2), a..d; the answer is
+/// -sign).
+TESSERA_FILTER_INLINE FilterValue insphere_value(const Point3& a, const Point3& b, const Point3& c,
+                                  const Point3& d, const Point3& e) {
   const double ax = a.x - e.x, ay = a.y - e.y, az = a.z - e.z;
   const double bx = b.x - e.x, by = b.y - e.y, bz = b.z - e.z;
   const double cx = c.x - e.x, cy = c.y - e.y, cz = c.z - e.z;
@@ -197,23 +217,23 @@ inline FilterValue insphere_value(const Point3& a, const Point3& b, const Point3
   const double mx = amax(amax(ax, bx), amax(cx, dx));
   const double my = amax(amax(ay, by), amax(cy, dy));
   const double mz = amax(amax(az, bz), amax(cz, dz));
-  double lo = mx < my ? mx : my;
-  lo = lo < mz ? lo : mz;
-  double hi = mx > my ? mx : my;
-  hi = hi > mz ? hi : mz;
+  const double lo = vmin(vmin(mx, my), mz);
+  const double hi = vmax(vmax(mx, my), mz);
   const double eps = kInsphereC * mx * my * mz * ((mx * mx + my * my) + mz * mz);
   return FilterValue{det, eps, bool((lo >= kSphere3Lo) & (hi <= kSphere3Hi))};
 }
 /// insphere(a,b,c,d,e) (POSITIVE = inside for positive orientation).
-inline int insphere(const Point3& a, const Point3& b, const Point3& c, const Point3& d,
+TESSERA_FILTER_INLINE int insphere(const Point3& a, const Point3& b, const Point3& c, const Point3& d,
                     const Point3& e) {
   const FilterValue v = insphere_value(a, b, c, d, e);
   return -decide(v.det, v.eps, v.ok);
 }
 
-/// Raw evaluation behind power_test3() (det4 of the rows (x - e, |x - e|^2 - (w - w_e)); the answer is -sign).
-inline FilterValue power_test3_value(const WeightedPoint3& A, const WeightedPoint3& B, const WeightedPoint3& C,
-                       const WeightedPoint3& D, const WeightedPoint3& E) {
+/// Raw evaluation behind power_test3() (det4 of the rows (x - e, |x - e|^2 - (w - w_e)); the answer
+/// is -sign).
+TESSERA_FILTER_INLINE FilterValue power_test3_value(const WeightedPoint3& A, const WeightedPoint3& B,
+                                     const WeightedPoint3& C, const WeightedPoint3& D,
+                                     const WeightedPoint3& E) {
   const Point3 &a = A.p, &b = B.p, &c = C.p, &d = D.p, &e = E.p;
   const double ax = a.x - e.x, ay = a.y - e.y, az = a.z - e.z;
   const double bx = b.x - e.x, by = b.y - e.y, bz = b.z - e.z;
@@ -230,15 +250,14 @@ inline FilterValue power_test3_value(const WeightedPoint3& A, const WeightedPoin
   const double my = amax(amax(ay, by), amax(cy, dy));
   const double mz = amax(amax(az, bz), amax(cz, dz));
   const double mw = amax(amax(aw, bw), amax(cw, dw));
-  double lo = mx < my ? mx : my;
-  lo = lo < mz ? lo : mz;
-  double hi = mx > my ? mx : my;
-  hi = hi > mz ? hi : mz;
+  const double lo = vmin(vmin(mx, my), mz);
+  const double hi = vmax(vmax(mx, my), mz);
   const double eps = kPower3C * mx * my * mz * (((mx * mx + my * my) + mz * mz) + mw);
-  return FilterValue{det, eps, bool((lo >= kSphere3Lo) & (hi <= kSphere3Hi) & (mw <= kSphere3Hi * kSphere3Hi))};
+  return FilterValue{
+      det, eps, bool((lo >= kSphere3Lo) & (hi <= kSphere3Hi) & (mw <= kSphere3Hi * kSphere3Hi))};
 }
 /// power_test3(a,b,c,d,e) (POSITIVE = e in conflict for positive orientation).
-inline int power_test3(const WeightedPoint3& A, const WeightedPoint3& B, const WeightedPoint3& C,
+TESSERA_FILTER_INLINE int power_test3(const WeightedPoint3& A, const WeightedPoint3& B, const WeightedPoint3& C,
                        const WeightedPoint3& D, const WeightedPoint3& E) {
   const FilterValue v = power_test3_value(A, B, C, D, E);
   return -decide(v.det, v.eps, v.ok);
@@ -249,7 +268,7 @@ namespace impl {
 struct Minors4 {
   double xy[5][5], zt[5][5];
 };
-inline double det4_from_minors(const Minors4& m, int r0, int r1, int r2, int r3) {
+TESSERA_FILTER_INLINE double det4_from_minors(const Minors4& m, int r0, int r1, int r2, int r3) {
   const double p1 = m.xy[r0][r1] * m.zt[r2][r3];
   const double p2 = m.xy[r0][r2] * m.zt[r1][r3];
   const double p3 = m.xy[r0][r3] * m.zt[r1][r2];
@@ -258,7 +277,7 @@ inline double det4_from_minors(const Minors4& m, int r0, int r1, int r2, int r3)
   const double p6 = m.xy[r2][r3] * m.zt[r0][r1];
   return ((p1 - p2) + (p3 + p4)) - (p5 - p6);
 }
-inline double det4(const double (*r)[4]) {
+TESSERA_FILTER_INLINE double det4(const double (*r)[4]) {
   Minors4 m;
   for (int i = 0; i < 4; ++i)
     for (int j = i + 1; j < 4; ++j) {
@@ -267,7 +286,7 @@ inline double det4(const double (*r)[4]) {
     }
   return det4_from_minors(m, 0, 1, 2, 3);
 }
-inline bool col_range(const double (*r)[4], int n, double lo_bound, double hi_bound, double* mx) {
+TESSERA_FILTER_INLINE bool col_range(const double (*r)[4], int n, double lo_bound, double hi_bound, double* mx) {
   for (int k = 0; k < 4; ++k) {
     double m = 0;
     for (int i = 0; i < n; ++i) m = amax(m, r[i][k]);
@@ -275,13 +294,13 @@ inline bool col_range(const double (*r)[4], int n, double lo_bound, double hi_bo
   }
   double lo = mx[0], hi = mx[0];
   for (int k = 1; k < 4; ++k) {
-    lo = lo < mx[k] ? lo : mx[k];
-    hi = hi > mx[k] ? hi : mx[k];
+    lo = vmin(lo, mx[k]);
+    hi = vmax(hi, mx[k]);
   }
   return (lo >= lo_bound) & (hi <= hi_bound);
 }
 /// 5x5 determinant [rows (x,y,z,t,l)] expanded along the lift column.
-inline double det5_lift(const double (*r)[4], const double* l) {
+TESSERA_FILTER_INLINE double det5_lift(const double (*r)[4], const double* l) {
   Minors4 m;
   for (int i = 0; i < 5; ++i)
     for (int j = i + 1; j < 5; ++j) {
@@ -299,8 +318,8 @@ inline double det5_lift(const double (*r)[4], const double* l) {
 }  // namespace impl
 
 /// Raw evaluation behind orient4d() (determinant).
-inline FilterValue orient4d_value(const Point4& a, const Point4& b, const Point4& c, const Point4& d,
-                    const Point4& e) {
+TESSERA_FILTER_INLINE FilterValue orient4d_value(const Point4& a, const Point4& b, const Point4& c,
+                                  const Point4& d, const Point4& e) {
   double r[4][4];
   const Point4* p[4] = {&b, &c, &d, &e};
   for (int i = 0; i < 4; ++i)
@@ -311,15 +330,15 @@ inline FilterValue orient4d_value(const Point4& a, const Point4& b, const Point4
   return FilterValue{det, kOrient4dC * mx[0] * mx[1] * mx[2] * mx[3], ok};
 }
 /// orient4d(a..e) = sign det[b-a; c-a; d-a; e-a].
-inline int orient4d(const Point4& a, const Point4& b, const Point4& c, const Point4& d,
+TESSERA_FILTER_INLINE int orient4d(const Point4& a, const Point4& b, const Point4& c, const Point4& d,
                     const Point4& e) {
   const FilterValue v = orient4d_value(a, b, c, d, e);
   return decide(v.det, v.eps, v.ok);
 }
 
 /// Raw evaluation behind insphere4() (determinant).
-inline FilterValue insphere4_value(const Point4& a, const Point4& b, const Point4& c, const Point4& d,
-                     const Point4& e, const Point4& f) {
+TESSERA_FILTER_INLINE FilterValue insphere4_value(const Point4& a, const Point4& b, const Point4& c,
+                                   const Point4& d, const Point4& e, const Point4& f) {
   double r[5][4], l[5];
   const Point4* p[5] = {&a, &b, &c, &d, &e};
   for (int i = 0; i < 5; ++i) {
@@ -334,15 +353,16 @@ inline FilterValue insphere4_value(const Point4& a, const Point4& b, const Point
 }
 /// insphere4(a..e, f) (POSITIVE = inside for positive orientation). With the rows translated by
 /// the query, Det6 = -det5, hence the answer is +sign(det5) (see exact.cpp for Det6).
-inline int insphere4(const Point4& a, const Point4& b, const Point4& c, const Point4& d,
+TESSERA_FILTER_INLINE int insphere4(const Point4& a, const Point4& b, const Point4& c, const Point4& d,
                      const Point4& e, const Point4& f) {
   const FilterValue v = insphere4_value(a, b, c, d, e, f);
   return decide(v.det, v.eps, v.ok);
 }
 
 /// Raw evaluation behind power_test4() (determinant).
-inline FilterValue power_test4_value(const WeightedPoint4& a, const WeightedPoint4& b, const WeightedPoint4& c,
-                       const WeightedPoint4& d, const WeightedPoint4& e, const WeightedPoint4& f) {
+TESSERA_FILTER_INLINE FilterValue power_test4_value(const WeightedPoint4& a, const WeightedPoint4& b,
+                                     const WeightedPoint4& c, const WeightedPoint4& d,
+                                     const WeightedPoint4& e, const WeightedPoint4& f) {
   double r[5][4], l[5];
   const WeightedPoint4* p[5] = {&a, &b, &c, &d, &e};
   double mw = 0;
@@ -354,19 +374,21 @@ inline FilterValue power_test4_value(const WeightedPoint4& a, const WeightedPoin
   }
   const double det = impl::det5_lift(r, l);
   double mx[4];
-  const bool ok = impl::col_range(r, 5, kSphere4Lo, kSphere4Hi, mx) & (mw <= kSphere4Hi * kSphere4Hi);
+  const bool ok =
+      impl::col_range(r, 5, kSphere4Lo, kSphere4Hi, mx) & (mw <= kSphere4Hi * kSphere4Hi);
   const double L = (((mx[0] * mx[0] + mx[1] * mx[1]) + mx[2] * mx[2]) + mx[3] * mx[3]) + mw;
   return FilterValue{det, kPower4C * mx[0] * mx[1] * mx[2] * mx[3] * L, ok};
 }
 /// power_test4(a..e, f) (POSITIVE = f in conflict for positive orientation).
-inline int power_test4(const WeightedPoint4& a, const WeightedPoint4& b, const WeightedPoint4& c,
+TESSERA_FILTER_INLINE int power_test4(const WeightedPoint4& a, const WeightedPoint4& b, const WeightedPoint4& c,
                        const WeightedPoint4& d, const WeightedPoint4& e, const WeightedPoint4& f) {
   const FilterValue v = power_test4_value(a, b, c, d, e, f);
   return decide(v.det, v.eps, v.ok);
 }
 
 /// Raw evaluation behind compare_squared_distance() (determinant).
-inline FilterValue compare_squared_distance_value(const Point3& p, const Point3& q, const Point3& r) {
+TESSERA_FILTER_INLINE FilterValue compare_squared_distance_value(const Point3& p, const Point3& q,
+                                                  const Point3& r) {
   const double ux = q.x - p.x, uy = q.y - p.y, uz = q.z - p.z;
   const double vx = r.x - p.x, vy = r.y - p.y, vz = r.z - p.z;
   const double s1 = (ux * ux + uy * uy) + uz * uz;
@@ -375,31 +397,32 @@ inline FilterValue compare_squared_distance_value(const Point3& p, const Point3&
   return FilterValue{s1 - s2, kDistC * B, bool((B >= kDistLo) & (B <= kDistHi))};
 }
 /// sign(|p-q|^2 - |p-r|^2).
-inline int compare_squared_distance(const Point3& p, const Point3& q, const Point3& r) {
+TESSERA_FILTER_INLINE int compare_squared_distance(const Point3& p, const Point3& q, const Point3& r) {
   const FilterValue v = compare_squared_distance_value(p, q, r);
   return decide(v.det, v.eps, v.ok);
 }
 
 /// Raw evaluation behind compare_power_distance() (determinant).
-inline FilterValue compare_power_distance_value(const Point3& p, const WeightedPoint3& q,
-                                  const WeightedPoint3& r) {
+TESSERA_FILTER_INLINE FilterValue compare_power_distance_value(const Point3& p, const WeightedPoint3& q,
+                                                const WeightedPoint3& r) {
   const double ux = q.p.x - p.x, uy = q.p.y - p.y, uz = q.p.z - p.z;
   const double vx = r.p.x - p.x, vy = r.p.y - p.y, vz = r.p.z - p.z;
   const double s1 = (ux * ux + uy * uy) + uz * uz;
   const double s2 = (vx * vx + vy * vy) + vz * vz;
   const double B = (s1 + s2) + (std::fabs(q.w) + std::fabs(r.w));
-  return FilterValue{(s1 - q.w) - (s2 - r.w), kPowerDistC * B, bool((B >= kDistLo) & (B <= kDistHi))};
+  return FilterValue{(s1 - q.w) - (s2 - r.w), kPowerDistC * B,
+                     bool((B >= kDistLo) & (B <= kDistHi))};
 }
 /// sign((|p-q|^2 - wq) - (|p-r|^2 - wr)).
-inline int compare_power_distance(const Point3& p, const WeightedPoint3& q,
+TESSERA_FILTER_INLINE int compare_power_distance(const Point3& p, const WeightedPoint3& q,
                                   const WeightedPoint3& r) {
   const FilterValue v = compare_power_distance_value(p, q, r);
   return decide(v.det, v.eps, v.ok);
 }
 
 /// Raw evaluation behind side_of_diametric_sphere(): t'.N - |t'|^2 |w|^2 (POSITIVE inside).
-inline FilterValue side_of_diametric_sphere_value(const Point3& p, const Point3& q,
-                                                  const Point3& r, const Point3& t) {
+TESSERA_FILTER_INLINE FilterValue side_of_diametric_sphere_value(const Point3& p, const Point3& q, const Point3& r,
+                                                  const Point3& t) {
   const Point3 u = q - p, v = r - p, tp = t - p;
   const Point3 w = cross(u, v);
   const Point3 vw = cross(v, w), wu = cross(w, u);
@@ -418,7 +441,7 @@ inline FilterValue side_of_diametric_sphere_value(const Point3& p, const Point3&
 }
 
 /// side_of_diametric_sphere(p, q, r, t): POSITIVE inside.
-inline int side_of_diametric_sphere(const Point3& p, const Point3& q, const Point3& r,
+TESSERA_FILTER_INLINE int side_of_diametric_sphere(const Point3& p, const Point3& q, const Point3& r,
                                     const Point3& t) {
   const FilterValue v = side_of_diametric_sphere_value(p, q, r, t);
   return decide(v.det, v.eps, v.ok);

@@ -26,9 +26,9 @@ class AabbTree {
  public:
   /// One node (see the file comment).
   struct Node {
-    Point3 lo, hi;   ///< enlarged bounding box
-    Index first = 0; ///< leaf: first primitive slot; inner: right child
-    Index count = 0; ///< leaf: number of primitives (> 0); inner: 0
+    Point3 lo, hi;    ///< enlarged bounding box
+    Index first = 0;  ///< leaf: first primitive slot; inner: right child
+    Index count = 0;  ///< leaf: number of primitives (> 0); inner: 0
   };
 
   /// Builds over `boxes` (one per primitive, index = primitive id), each enlarged by `inflate`
@@ -92,7 +92,8 @@ template <class Visit>
 void AabbTree::query_segment(const Point3& a, const Point3& b, double& tmax, Visit&& visit) const {
   if (nodes_.empty()) return;
   const Point3 d = b - a;
-  const Point3 inv{d.x != 0 ? 1.0 / d.x : 0.0, d.y != 0 ? 1.0 / d.y : 0.0, d.z != 0 ? 1.0 / d.z : 0.0};
+  const Point3 inv{d.x != 0 ? 1.0 / d.x : 0.0, d.y != 0 ? 1.0 / d.y : 0.0,
+                   d.z != 0 ? 1.0 / d.z : 0.0};
   Index stack[64];
   int top = 0;
   stack[top++] = 0;

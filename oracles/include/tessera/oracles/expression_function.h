@@ -27,7 +27,8 @@ namespace tessera::oracles {
 /// under the offending character; position() is that 0-based character index.
 class ExpressionError : public InvalidInput {
  public:
-  ExpressionError(const std::string& what, int position) : InvalidInput(what), position_(position) {}
+  ExpressionError(const std::string& what, int position)
+      : InvalidInput(what), position_(position) {}
   /// 0-based index of the offending character in the expression.
   int position() const { return position_; }
 

@@ -22,15 +22,15 @@ using GradientFunction = std::function<Point3(const Point3&)>;
 
 /// One catalog surface.
 struct CatalogSurface {
-  std::string name;          ///< e.g. "torus"
-  std::string formula;       ///< the definition, as text (valid muparser syntax)
-  std::string description;   ///< one line: what it is and its extent
-  double bounding_radius;    ///< origin-centred ball enclosing the surface (1.6 for all)
-  double reach;              ///< a lower bound of the local feature size, 0 when unknown
-  int components;            ///< number of connected components of the surface
-  int genus;                 ///< genus of each component
-  ScalarFunction f;          ///< f(p)
-  GradientFunction gradient; ///< analytic gradient of f
+  std::string name;           ///< e.g. "torus"
+  std::string formula;        ///< the definition, as text (valid muparser syntax)
+  std::string description;    ///< one line: what it is and its extent
+  double bounding_radius;     ///< origin-centred ball enclosing the surface (1.6 for all)
+  double reach;               ///< a lower bound of the local feature size, 0 when unknown
+  int components;             ///< number of connected components of the surface
+  int genus;                  ///< genus of each component
+  ScalarFunction f;           ///< f(p)
+  GradientFunction gradient;  ///< analytic gradient of f
 };
 
 /// All built-in surfaces, in a fixed order: sphere, ellipsoid, torus, tangle, genus2,

@@ -24,6 +24,7 @@
 #include <memory>
 #include <string>
 #include <string_view>
+#include <utility>
 
 #include "tessera/oracles/implicit_catalog.h"
 #include "tessera/oracles/oracle.h"
@@ -34,10 +35,13 @@ namespace tessera::oracles {
 struct ImplicitOptions {
   Sphere3 bounding_sphere{{0, 0, 0}, 0.0};  ///< must enclose the surface; radius > 0 required
                                             ///< (from_catalog uses the entry's when 0)
-  double relative_accuracy = 1e-6;   ///< intersection accuracy, as a fraction of the radius
+  double relative_accuracy = 1e-6;          ///< intersection accuracy, as a fraction of the radius
   double sampling_step = 0;          ///< max step of the sign search in intersect(); 0 = R / 32
   int grid_resolution = 48;          ///< cells per axis of the initial_points() grid (>= 4)
   bool extremum_search = true;       ///< initial_points(): also descend from grid extrema
+  int min_points_per_component = 4;  ///< initial_points(): at least this many per component
+                                     ///< when the component offers them (a lone seed may have
+                                     ///< no restricted facet around it)
   int sphere_samples = 20000;        ///< samples of the bounding-sphere check (0 = no check)
   double fd_step = 0;                ///< central-difference step; 0 = cbrt(eps) * R
   double reach = 0;                  ///< known lower bound of the lfs (0 = unknown)
@@ -68,18 +72,21 @@ class ImplicitOracle final : public Oracle {
   Sphere3 bounding_sphere() const override { return options_.bounding_sphere; }
   double accuracy() const override { return tolerance_; }
 
-  /// Initial points, one per detected surface component, then well-spread extra ones up to
-  /// `n_hint` in total. Method:
+  /// Initial points: at least one (and up to min_points_per_component) per detected surface
+  /// component, then well-spread extra ones up to `n_hint` in total. Method:
   /// 1. f is sampled on a regular grid of grid_resolution^3 cells (spacing h = 2R/resolution)
   ///    over the bounding cube; grid edges whose end signs differ are "crossing edges". Cells
   ///    sharing a crossing edge are merged (union-find); each merged group is taken as one
   ///    surface component and gets the root of one of its crossing edges; farthest-point
-  ///    sampling over all crossing edges adds the extra points.
+  ///    sampling over all crossing edges adds the extra points; groups with fewer than
+  ///    min_points_per_component points get more by farthest-point sampling inside the group.
   /// 2. (extremum_search) From every grid node where f > 0 is a discrete local minimum over its
   ///    26 neighbours (resp. f < 0 a local maximum) a steepest descent of f (resp. ascent) with
   ///    backtracking is run; if it reaches the other sign, the root between the last two iterates
   ///    is a surface point. Points found this way that are not in a grid-detected cell become new
-  ///    components (duplicates closer than h/2 are merged).
+  ///    components (duplicates closer than h/2 are merged); each gets up to
+  ///    min_points_per_component - 1 more points: the first crossings of 14 rays (axes and
+  ///    diagonals, length 2h) shot from the descent's first point of the other sign.
   /// Guarantee (honest): a component is found whenever some grid edge has a sign change across
   /// it, in particular whenever the region it bounds contains a ball of radius sqrt(3)/2 * h
   /// with no other surface inside it. Smaller components (or thin shells between grid nodes) are
@@ -88,11 +95,18 @@ class ImplicitOracle final : public Oracle {
   /// (e.g. a sphere of radius 0.05 with h = 0.067 in the tests), not in general. Two components
   /// closer than about h can be merged into one group and then only one of them is guaranteed a
   /// point (the farthest-point extras usually cover the other).
+  /// In terms of a Lipschitz constant L of f: B(x, |f(x)| / L) holds no zero of f for every node
+  /// x, so a component the grid misses lies entirely in cells with a corner where
+  /// |f| <= L * sqrt(3) / 2 * h; if |f| > L * sqrt(3) / 2 * h at every node away from the detected
+  /// crossings, nothing was missed. (No certified subdivision based on L is implemented.)
   /// Throws InvalidInput("nothing to mesh: ...") when no surface point is found.
   std::vector<InitialPoint> initial_points(std::size_t n_hint) const override;
 
   int label(const Point3& p) const override;
   std::optional<Intersection> intersect(const Point3& a, const Point3& b) const override;
+  /// Every sign change seen at the sampling step, in order (each refined to accuracy()).
+  std::size_t intersect_all(const Point3& a, const Point3& b, Intersection* out,
+                            std::size_t capacity) const override;
   /// The analytic gradient if one was given, else central differences with step fd_step.
   std::optional<Point3> gradient(const Point3& p) const override;
   double lfs_lower_bound(const Point3&) const override { return options_.reach; }
@@ -102,8 +116,16 @@ class ImplicitOracle final : public Oracle {
   void check_bounding_sphere() const;
   /// First sign change of f on [a, b] restricted to the ball (see the file comment).
   std::optional<Intersection> find_crossing(const Point3& a, const Point3& b) const;
+  /// Sign changes at the sampling step on [a, b] within the ball: the first `capacity` are
+  /// refined into out[]; counts all of them when count_all, else stops after `capacity`.
+  std::size_t scan(const Point3& a, const Point3& b, Intersection* out, std::size_t capacity,
+                   bool count_all) const;
+  /// Illinois / bisection refinement of a bracket [lo, hi] (parameters on a -> b, |b - a| = len).
+  Intersection refine(const Point3& a, const Point3& b, double len, double lo, double g_lo,
+                      double hi, double g_hi) const;
   /// Descent (sign +1) or ascent (sign -1) of f from x0; a surface point if the sign flips.
-  std::optional<Point3> descend(const Point3& x0, double sign, double h) const;
+  /// Returns (surface point, the first iterate of the other sign).
+  std::optional<std::pair<Point3, Point3>> descend(const Point3& x0, double sign, double h) const;
 
   ScalarFunction f_;
   GradientFunction grad_;

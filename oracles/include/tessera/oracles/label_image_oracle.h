@@ -20,8 +20,10 @@
 /// the label-0 region connected to the image border, the outside, excluded) gets one point: the
 /// centre of the lower-z face of its first voxel in x-fastest order. No voxel of the component
 /// lies below that face, so the face is on the component's outer boundary, and the point is
-/// exactly on the domain boundary. Then farthest-point sampling over (at most 20000 sampled)
-/// boundary face centres adds points up to n. Memory: 4 bytes per voxel during the call.
+/// exactly on the domain boundary. It gets min_points_per_component - 1 more points by
+/// farthest-point sampling over the first 256 boundary faces met by the flood fill (a lone seed
+/// may have no restricted facet around it). Then farthest-point sampling over (at most 20000
+/// sampled) boundary face centres adds points up to n. Memory: 4 bytes per voxel during the call.
 
 #include <cstdint>
 #include <vector>
@@ -33,7 +35,9 @@ namespace tessera::oracles {
 
 /// Options of LabelImageOracle.
 struct LabelImageOptions {
-  double relative_accuracy = 1e-6;  ///< the accuracy() reported (the points are much better)
+  double relative_accuracy = 1e-6;   ///< the accuracy() reported (the points are much better)
+  int min_points_per_component = 4;  ///< initial_points(): at least this many per component
+                                     ///< when it has that many boundary faces
 };
 
 /// Labeled-image oracle (see the file comment).
@@ -52,6 +56,9 @@ class LabelImageOracle final : public Oracle {
   std::vector<InitialPoint> initial_points(std::size_t n_hint) const override;
   int label(const Point3& p) const override;
   std::optional<Intersection> intersect(const Point3& a, const Point3& b) const override;
+  /// Every label change along the walk, in order.
+  std::size_t intersect_all(const Point3& a, const Point3& b, Intersection* out,
+                            std::size_t capacity) const override;
 
   /// Distinct nonzero labels present, ascending.
   const std::vector<int>& labels() const { return labels_; }
@@ -59,6 +66,11 @@ class LabelImageOracle final : public Oracle {
   const LabelImage& image() const { return image_; }
 
  private:
+  /// The voxel walk: records the first `capacity` label changes into out[]; counts all of them
+  /// when count_all, else stops after `capacity`.
+  std::size_t walk(const Point3& a, const Point3& b, Intersection* out, std::size_t capacity,
+                   bool count_all) const;
+
   LabelImage image_;
   LabelImageOptions options_;
   Box3 box_;

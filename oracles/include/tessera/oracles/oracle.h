@@ -29,6 +29,8 @@
 ///   directly. For the restricted Delaunay facet test: the dual Voronoi segment (or ray) of a
 ///   facet meets the boundary iff intersect() (intersect_ray()) returns a value, and the returned
 ///   point is the centre of the surface Delaunay ball nearest to the segment's start `a`.
+///   intersect_all() returns every detected crossing in order (same detection rules), for
+///   refiners that must know whether a Voronoi edge meets the surface more than once.
 /// - A point exactly on the boundary gets one of the labels adjacent to it (which one is
 ///   specified by each oracle).
 
@@ -50,8 +52,8 @@ struct Box3 {
 
 /// A ball (centre, radius).
 struct Sphere3 {
-  Point3 center;       ///< centre
-  double radius = 0;   ///< radius (> 0)
+  Point3 center;      ///< centre
+  double radius = 0;  ///< radius (> 0)
 };
 
 /// One boundary point found on a segment or ray.
@@ -67,8 +69,8 @@ struct Intersection {
 
 /// One initial point: a point on the boundary and the index of the boundary component it lies on.
 struct InitialPoint {
-  Point3 point;        ///< on the boundary (within accuracy())
-  int component = 0;   ///< index of the detected connected component of the boundary, 0..k-1
+  Point3 point;       ///< on the boundary (within accuracy())
+  int component = 0;  ///< index of the detected connected component of the boundary, 0..k-1
 };
 
 /// Abstract domain oracle (see the file comment for the shared contract).
@@ -104,6 +106,14 @@ class Oracle {
   /// for accuracy and several crossings).
   virtual std::optional<Intersection> intersect(const Point3& a, const Point3& b) const = 0;
 
+  /// All detected boundary crossings on a -> b in increasing t (the topological-ball refiner's
+  /// "does this Voronoi edge meet the surface more than once", Cheng, Dey, Ramos & Ray 2004).
+  /// Writes the first min(count, capacity) of them to out[0..] and returns the count (which can
+  /// exceed `capacity`; `out` may be null when capacity is 0). No allocation. Default: the
+  /// result of intersect() only (0 or 1).
+  virtual std::size_t intersect_all(const Point3& a, const Point3& b, Intersection* out,
+                                    std::size_t capacity) const;
+
   /// First detected boundary crossing on the ray from `a` in direction `dir` (dir != 0, any
   /// length). The ray is cut where it leaves bbox() (slightly enlarged); `t` of the result refers
   /// to that cut segment. Default: intersect(a, exit point).
@@ -132,11 +142,11 @@ std::pair<int, int> patch_labels(int patch);
 /// Part of the line a + t (b - a) inside box `box`: [t0, t1] clipped to [tmin, tmax]; nothing
 /// when it misses the box. Double precision slab test (Kay & Kajiya 1986).
 std::optional<std::pair<double, double>> clip_to_box(const Point3& a, const Point3& b,
-                                                      const Box3& box, double tmin, double tmax);
+                                                     const Box3& box, double tmin, double tmax);
 
 /// Part of the line a + t (b - a) inside the closed ball `s`: [t0, t1] clipped to [tmin, tmax];
 /// nothing when it misses the ball.
 std::optional<std::pair<double, double>> clip_to_ball(const Point3& a, const Point3& b,
-                                                       const Sphere3& s, double tmin, double tmax);
+                                                      const Sphere3& s, double tmin, double tmax);
 
 }  // namespace tessera::oracles

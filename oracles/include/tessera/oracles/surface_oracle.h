@@ -6,10 +6,11 @@
 /// Construction validates the input and throws InvalidInput naming the element:
 /// vertex index out of range, non-finite coordinate, degenerate triangle (repeated or collinear
 /// vertices), open boundary edge (one triangle), non-manifold edge (> 2 triangles), inconsistent
-/// orientation (two triangles run through an edge in the same direction), and self-intersection
-/// (two triangles that share no vertex and meet, two sharing one vertex that meet elsewhere, two
-/// sharing an edge that fold onto each other), found with an AABB tree and exact orient3d tests.
-/// Not checked: non-manifold vertices (two fans touching at a vertex).
+/// orientation (two triangles run through an edge in the same direction), non-manifold vertex
+/// (its triangles form several fans), and self-intersection (two triangles that share no vertex
+/// and meet, two sharing one vertex that meet elsewhere, two sharing an edge that fold onto each
+/// other), found with an AABB tree and exact orient3d tests. Two distinct vertices at the same
+/// position count as a self-intersection of the triangles using them.
 ///
 /// Components: connected components of triangles through shared edges, numbered in order of
 /// their first triangle. Each component is a closed oriented surface; its orientation is taken
@@ -31,6 +32,7 @@
 /// its component index; primitive = the triangle.
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "tessera/common/mesh_data.h"
@@ -43,6 +45,10 @@ namespace tessera::oracles {
 struct SurfaceOptions {
   bool check_self_intersections = true;  ///< O(n log n) exact pair tests at construction
   double relative_accuracy = 1e-6;       ///< the accuracy() reported (the point is much better)
+  int min_points_per_component = 4;      ///< initial_points(): at least this many per component
+  /// Direction of the first label() ray (then pseudo-random ones); for tests that force the
+  /// degenerate case (a ray through an edge or a vertex). Must be nonzero.
+  std::optional<Point3> first_ray_direction;
 };
 
 /// Polyhedral-surface oracle (see the file comment).
@@ -54,12 +60,19 @@ class SurfaceOracle final : public Oracle {
   Box3 bbox() const override { return box_; }
   Sphere3 bounding_sphere() const override { return sphere_; }
   double accuracy() const override { return options_.relative_accuracy * sphere_.radius; }
-  /// One vertex of every component (components 0..k-1 in order), then vertices chosen by
-  /// farthest-point sampling over all vertices up to `n_hint` points. Every point is an input
-  /// vertex, hence exactly on the surface; every component gets a point by construction.
+  /// One vertex of every component (components 0..k-1 in order), then min_points_per_component
+  /// - 1 more per component by farthest-point sampling inside it (a lone seed may have no
+  /// restricted facet around it), then farthest-point sampling over all vertices up to `n_hint`.
+  /// Every point is an input vertex, hence exactly on the surface; every component gets a point by
+  /// construction.
   std::vector<InitialPoint> initial_points(std::size_t n_hint) const override;
   int label(const Point3& p) const override;
   std::optional<Intersection> intersect(const Point3& a, const Point3& b) const override;
+  /// Every contact in order of t; a contact through an edge or vertex shared by several
+  /// triangles counts once (decided exactly). Beyond 64 distinct contacts the count is an upper
+  /// bound (further contacts are not de-duplicated) and only the first 64 can be returned.
+  std::size_t intersect_all(const Point3& a, const Point3& b, Intersection* out,
+                            std::size_t capacity) const override;
 
   /// Number of connected components.
   int components() const { return n_components_; }
@@ -84,7 +97,7 @@ class SurfaceOracle final : public Oracle {
   int n_components_ = 0;
   Box3 box_;
   Sphere3 sphere_;
-  double far_ = 0;                // length of the label rays
+  double far_ = 0;  // length of the label rays
 };
 
 }  // namespace tessera::oracles

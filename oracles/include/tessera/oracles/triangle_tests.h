@@ -20,8 +20,8 @@ enum class SegmentTriangle {
 };
 
 /// Exact classification of closed segment pq against closed triangle abc.
-SegmentTriangle segment_triangle(const Point3& p, const Point3& q, const Point3& a,
-                                 const Point3& b, const Point3& c);
+SegmentTriangle segment_triangle(const Point3& p, const Point3& q, const Point3& a, const Point3& b,
+                                 const Point3& c);
 
 /// For p coplanar with the non-degenerate triangle abc: true iff p is in the closed triangle.
 bool coplanar_point_in_triangle(const Point3& p, const Point3& a, const Point3& b, const Point3& c);

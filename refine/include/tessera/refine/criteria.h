@@ -18,7 +18,11 @@ namespace tessera::refine {
 /// A sizing field: the bound to use at a point (must be > 0 where it is evaluated).
 using SizingField = std::function<double(const Point3&)>;
 
-/// Criteria on restricted (surface) facets. A facet is bad when any bound is violated.
+/// Criteria on restricted (surface) facets. A facet is bad when any bound is violated, or when
+/// one of its vertices is not on the surface (Oudot-Rineau-Yvinec). The topological guarantee of
+/// Boissonnat-Oudot needs a size (or distance) bound small enough for the surface: with neither
+/// (angle and manifold criteria only) refinement still terminates, but a coarse sample can miss
+/// handles or merge components (e.g. the tangle cube: 3 components instead of 1).
 struct FacetCriteria {
   /// Lower bound on the facet's minimum angle, in degrees; 0 disables. Termination is
   /// guaranteed for angles <= 30 degrees (Chew; Boissonnat-Oudot).

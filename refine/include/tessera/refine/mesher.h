@@ -57,6 +57,8 @@ struct MeshOptions {
   std::uint64_t seed = 0;        ///< reserved for randomized choices (none yet)
   std::size_t initial_points = 40;  ///< hint passed to Oracle::initial_points()
   bool validate = false;         ///< at the end, run the triangulation's and the complex's checks
+  bool measure = true;           ///< fill MeshResult::surface_stats (costs one oracle query per
+                                 ///< triangle for max_surface_distance)
   /// Called with progress about every progress_seconds (never called when empty).
   std::function<void(const MeshProgress&)> progress;
   double progress_seconds = 1.0;
@@ -103,6 +105,7 @@ struct MeshResult {
   bool complex_valid = true;
   std::string validation_message;   ///< first failure, empty when valid
   double seconds_refine = 0;    ///< refinement (surface + volume)
+  double seconds_surface = 0;   ///< of which before the first cell refinement (the surface phase)
   double seconds_extract = 0;   ///< building the outputs and stats
   double seconds_total = 0;
 };

@@ -16,7 +16,13 @@
 ///   Voronoi edge whose endpoints have two different labels"). Its surface Delaunay ball is
 ///   centred at c_f = the oracle's crossing on the dual edge, with radius r_f = |c_f - p| for a
 ///   vertex p of the facet; the patch index comes with the crossing. With this definition the
-///   boundary of the labelled tet complex and the surface facets agree exactly.
+///   boundary of the labelled tet complex and the surface facets agree exactly. The segment given
+///   to the oracle starts at the circumcenter of larger label and is projected onto the facet's
+///   Voronoi line (robust triangle circumcenter of kernel/constructions.h and facet normal), so
+///   c_f is equidistant from the facet's vertices even when a cell circumcenter, computed in
+///   plain double, is ill-conditioned.
+/// - Cell circumcenters are plain double (Cramer): they only decide labels and approximate
+///   conflict tests; every combinatorial decision of the triangulation stays exact.
 /// - Far vertices: the refiner first inserts a few bounding points far from the domain (at more
 ///   than 3 bounding radii from its centre). No point of the domain can then lie in the Voronoi
 ///   cell of a far vertex (a surface sample is always nearer), so facets and cells with a far
@@ -49,7 +55,7 @@ enum class VertexKind : std::uint8_t {
 
 /// One restricted (surface) facet and its surface Delaunay ball.
 struct SurfaceFacet {
-  std::array<Index, 3> v{NONE, NONE, NONE};  ///< vertex ids
+  std::array<Index, 3> v{NONE, NONE, NONE};  ///< vertex ids, normal (b-a)x(c-a) toward cell[1]
   std::array<Index, 2> cell{NONE, NONE};     ///< the two cells sharing the facet
   std::array<std::uint8_t, 2> index{0, 0};   ///< facet index of the facet in cell[0], cell[1]
   Point3 center;                             ///< c_f: on the boundary, on the dual Voronoi edge
@@ -92,9 +98,10 @@ class RestrictedComplex {
   /// Label of live cell c (0 outside, for infinite cells and for cells with a far vertex).
   int label(Index c) const { return label_[c]; }
   /// Circumcenter of live finite cell c.
-  const Point3& circumcenter(Index c) const { return cc_[c]; }
-  /// Squared circumradius of live finite cell c.
-  double circumradius2(Index c) const { return r2_[c]; }
+  const Point3& circumcenter(Index c) const { return ball_[c].center; }
+  /// Squared circumradius of live finite cell c; -infinity for an infinite cell (so that
+  /// "p inside the circumball" is false for it).
+  double circumradius2(Index c) const { return ball_[c].r2; }
   /// Creation stamp of cell slot c (changes whenever the id is reused).
   std::uint32_t stamp(Index c) const { return stamp_[c]; }
   /// True when finite cell c has a far or infinite vertex.
@@ -130,8 +137,11 @@ class RestrictedComplex {
 
   const delaunay::Triangulation3& dt_;
   const oracles::Oracle& oracle_;
-  std::vector<Point3> cc_;
-  std::vector<double> r2_;
+  struct Ball {
+    Point3 center;
+    double r2 = 0;
+  };
+  std::vector<Ball> ball_;  // one cache-friendly 32-byte record per cell
   std::vector<int> label_;
   std::vector<std::uint32_t> stamp_;
   std::vector<std::uint32_t> round_;

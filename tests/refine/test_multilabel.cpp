@@ -1,0 +1,90 @@
+// SPDX-License-Identifier: MIT
+// Multi-label meshing (Pons et al. 2007; seeds: "label of a tetrahedron: label of its
+// circumcenter; boundary facet: dual to a Voronoi edge whose endpoints have two different
+// labels"): two nested balls in a labeled image, meshed at once.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <map>
+#include <set>
+
+#include "tessera/oracles/label_image_oracle.h"
+#include "tessera/refine/mesher.h"
+
+using namespace tessera;
+
+namespace {
+// Label 2 inside radius 0.4, label 1 up to radius 0.8, 0 outside; voxel size h.
+LabelImage nested_balls(double h) {
+  LabelImage im;
+  const int n = int(2.0 / h) + 1;
+  im.dims = {std::size_t(n), std::size_t(n), std::size_t(n)};
+  im.spacing = {h, h, h};
+  im.origin = {-1, -1, -1};
+  im.labels.resize(std::size_t(n) * n * n);
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        const double r = norm(Point3{-1 + i * h, -1 + j * h, -1 + k * h});
+        im.labels[im.index(i, j, k)] = r < 0.4 ? 2 : (r < 0.8 ? 1 : 0);
+      }
+  return im;
+}
+}  // namespace
+
+TEST_CASE("multilabel: nested balls of a label image give two consistent interfaces") {
+  const oracles::LabelImageOracle oracle(nested_balls(0.05));
+  refine::MeshOptions opt;
+  opt.facet.size = 0.15;
+  opt.cell.size = 0.15;
+  opt.validate = true;
+  opt.budget.max_seconds = 120;
+  const auto r = refine::mesh_domain(oracle, opt);
+  INFO(r.validation_message);
+  CHECK(r.status == refine::MeshStatus::Done);
+  CHECK(r.triangulation_valid);
+  CHECK(r.complex_valid);
+  // Two closed, oriented spheres: the outer boundary (patch (0,1) = 0) and the interface
+  // (patch (1,2) = 2).
+  CHECK(r.surface_stats.components == 2);
+  CHECK(r.surface_stats.euler_characteristic == 4);
+  CHECK(r.surface_stats.manifold);
+  CHECK(r.surface_stats.oriented);
+  std::set<int> patches(r.volume.triangle_patches.begin(), r.volume.triangle_patches.end());
+  CHECK(patches == std::set<int>{oracles::pair_patch_id(0, 1), oracles::pair_patch_id(1, 2)});
+  // Per-label volumes (voxelized balls, coarse mesh: within 10%).
+  std::map<int, double> vol;
+  const auto& v = r.volume.vertices;
+  for (std::size_t i = 0; i < r.volume.tets.size(); ++i) {
+    const auto& t = r.volume.tets[i];
+    vol[r.volume.tet_labels[i]] += dot(v[t[1]] - v[t[0]], cross(v[t[2]] - v[t[0]], v[t[3]] - v[t[0]])) / 6;
+  }
+  REQUIRE(vol.size() == 2);
+  const double v2 = 4.0 / 3.0 * M_PI * 0.4 * 0.4 * 0.4, v1 = 4.0 / 3.0 * M_PI * 0.8 * 0.8 * 0.8 - v2;
+  CHECK(vol[1] == doctest::Approx(v1).epsilon(0.10));
+  CHECK(vol[2] == doctest::Approx(v2).epsilon(0.10));
+  // Each interface triangle separates the labels of its patch: every facet of patch (1,2) is
+  // shared by a label-1 and a label-2 tet; every facet of patch (0,1) by one label-1 tet only.
+  std::map<std::array<Index, 3>, std::vector<int>> sides;
+  for (std::size_t i = 0; i < r.volume.tets.size(); ++i)
+    for (int k = 0; k < 4; ++k) {
+      std::array<Index, 3> f;
+      int j = 0;
+      for (int l = 0; l < 4; ++l)
+        if (l != k) f[j++] = r.volume.tets[i][l];
+      std::sort(f.begin(), f.end());
+      sides[f].push_back(r.volume.tet_labels[i]);
+    }
+  int wrong = 0;
+  for (std::size_t i = 0; i < r.volume.triangles.size(); ++i) {
+    auto f = r.volume.triangles[i];
+    std::sort(f.begin(), f.end());
+    auto labels = sides[f];
+    std::sort(labels.begin(), labels.end());
+    const auto pl = oracles::patch_labels(r.volume.triangle_patches[i]);
+    const std::vector<int> expect = pl.first == 0 ? std::vector<int>{pl.second}
+                                                  : std::vector<int>{pl.first, pl.second};
+    if (labels != expect) ++wrong;
+  }
+  CHECK(wrong == 0);
+}
