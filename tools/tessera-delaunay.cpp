@@ -88,8 +88,9 @@ int run(const Options& o) {
     delaunay::Triangulation3 t(o.weighted ? delaunay::Triangulation3::Kind::regular
                                           : delaunay::Triangulation3::Kind::delaunay);
     Timer ti;
-    if (o.weighted) t.insert(std::span<const WeightedPoint3>(ps.weighted_points3()));
-    else t.insert(std::span<const Point3>(ps.points3));
+    // ids[i] is the vertex of input point i (the batch numbers vertices in insertion order).
+    const std::vector<Index> ids = o.weighted ? t.insert(std::span<const WeightedPoint3>(ps.weighted_points3()))
+                                              : t.insert(std::span<const Point3>(ps.points3));
     seconds_insert = ti.seconds();
     const auto s = t.stats();
     if (s.pending > 0 || s.finite_cells == 0)
@@ -99,14 +100,26 @@ int run(const Options& o) {
     j["duplicates"] = s.duplicates;
     j["finite_cells"] = s.finite_cells;
     j["memory_bytes"] = s.memory_bytes;
+    // Triangulation3 runs its own in-line filters for orient3d / insphere on the hot path and
+    // calls the kernel only when they fail; those in-line counts are reported separately (the
+    // kernel's own counters are in "predicates").
+    j["triangulation_filters"] = {
+        {"orient3d", {{"calls", s.orient_calls}, {"filter_failures", s.orient_filter_failures}}},
+        {"insphere", {{"calls", s.insphere_calls}, {"filter_failures", s.insphere_filter_failures}}},
+        {"walk_steps", s.walk_steps}};
     if (o.validate) {
       delaunay::Triangulation3Report rep;
       valid = t.validate(&rep);
       why = rep.message;
     }
     if (!o.out.empty()) {
+      // Cells are written with input indices: the first input point of each vertex.
+      std::vector<Index> input_of(t.vertex_capacity(), NONE);
+      for (std::size_t i = 0; i < ids.size(); ++i)
+        if (ids[i] < input_of.size() && input_of[ids[i]] == NONE) input_of[ids[i]] = Index(i);
       std::vector<std::array<Index, 4>> cells;
-      for (Index c : t.finite_cells()) cells.push_back({t.vertex(c, 0), t.vertex(c, 1), t.vertex(c, 2), t.vertex(c, 3)});
+      for (Index c : t.finite_cells())
+        cells.push_back({input_of[t.vertex(c, 0)], input_of[t.vertex(c, 1)], input_of[t.vertex(c, 2)], input_of[t.vertex(c, 3)]});
       write_cells(o.out, ps.points3, cells, 3);
     }
   } else {

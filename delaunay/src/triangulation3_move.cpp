@@ -7,8 +7,8 @@
 //   existing vertex u != v, or if the move does not keep the star of v valid, v is removed and its
 //   slot re-inserted at p; otherwise v moves in place. The in-place test: with v at p, every
 //   finite cell of the star is positively oriented and every facet of every star cell (the star's
-//   inner facets and its boundary facets, both sides) is locally Delaunay / regular with the
-//   perturbed predicates. Facets not incident to a star cell do not involve v, so by Delaunay's
+//   inner facets and its boundary facets) is locally Delaunay / regular with the perturbed
+//   predicates (one side per facet: both sides evaluate the same perturbed determinant). Facets not incident to a star cell do not involve v, so by Delaunay's
 //   lemma (local Delaunay everywhere => Delaunay) the result is the triangulation of the moved
 //   set. Regular: a star that carries hidden points always takes the removal path.
 // - Returned index: v, except when p equals the point of another vertex u with the same weight

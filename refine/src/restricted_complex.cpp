@@ -20,7 +20,16 @@ Point3 tetrahedron_circumcenter(const Point3& a, const Point3& b, const Point3& 
   const Point3 cxd = cross(ca, da), dxb = cross(da, ba), bxc = cross(ba, ca);
   const double det = dot(ba, cxd);
   const double s = 0.5 / det;
-  return a + s * (lb * cxd + lc * dxb + ld * bxc);
+  const Point3 center = a + s * (lb * cxd + lc * dxb + ld * bxc);
+  if (is_finite(center)) return center;
+  // A cell so thin that det rounded to 0 (seen on planar input: the faces of a polyhedral
+  // surface): the kernel's construction falls back to exact arithmetic and is finite unless the
+  // true center is out of the double range.
+  try {
+    return kernel::circumcenter(a, b, c, d);
+  } catch (const InvalidInput&) {
+    return center;
+  }
 }
 
 Point3 triangle_circumcenter(const Point3& a, const Point3& b, const Point3& c) {
@@ -117,7 +126,8 @@ void RestrictedComplex::evaluate_facet(Index c, int k, ComplexChanges& changes) 
   const Point3& cb = from_c ? ball_[n].center : ball_[c].center;
   const Point3 a = tc + (dot(ca - tc, nrm) * inv) * nrm;
   const Point3 b = tc + (dot(cb - tc, nrm) * inv) * nrm;
-  const auto hit = oracle_.intersect(a, b);
+  // Never hand a non-finite segment to the oracle (a circumcenter out of the double range).
+  const auto hit = (is_finite(a) && is_finite(b)) ? oracle_.intersect(a, b) : std::nullopt;
   if (!hit) {
     ++missed_;
     return;

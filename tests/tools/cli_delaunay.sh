@@ -7,7 +7,8 @@ T="$BIN/tessera-delaunay"
 expect_exit 0 "3D uniform random, validated" -- "$T" --random 5000 --seed 3 --validate --quiet --stats-json "$WORK/u.json"
 json_check "$WORK/u.json" "all(k in j for k in ['dim','input_points','vertices','hidden_points','duplicates','finite_cells','seconds_insert','seconds_total','peak_rss_bytes','valid','predicates'])" "stats keys of the contract"
 json_check "$WORK/u.json" "j['dim']==3 and j['input_points']==5000 and j['vertices']==5000 and j['valid'] is True and j['finite_cells']>5000*5" "3D counts"
-json_check "$WORK/u.json" "j['predicates']['orient3d']['calls']>0 and 'exact' in j['predicates']['insphere']" "predicate counters"
+json_check "$WORK/u.json" "all(set(v)>={'calls','filter_failures','exact'} for v in j['predicates'].values()) and j['predicates']['orient3d']['calls']>0" "predicate counters"
+json_check "$WORK/u.json" "j['triangulation_filters']['insphere']['calls']>0" "in-line filter counters"
 
 expect_exit 0 "3D grid (degenerate: cospherical and coplanar subsets)" -- "$T" --random 1000 --distribution grid --validate --quiet --stats-json "$WORK/g.json"
 json_check "$WORK/g.json" "j['vertices']==1000 and j['valid'] is True" "grid triangulated"
@@ -23,6 +24,24 @@ printf '# a tetrahedron and a duplicate\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n1 0 0\n0.2 
 expect_exit 0 "--input with a duplicate, --out" -- "$T" --input "$WORK/pts.xyz" --validate --quiet --out "$WORK/pts.cells" --stats-json "$WORK/f.json"
 json_check "$WORK/f.json" "j['input_points']==6 and j['vertices']==5 and j['duplicates']==1" "duplicate merged and counted"
 [ "$(grep -c '^c ' "$WORK/pts.cells")" -ge 4 ] && echo "ok: cells written" || { echo "FAIL: cells not written"; failures=$((failures+1)); }
+# Cells refer to input indices: every cell is positively oriented with the input coordinates and
+# no cell uses the duplicate (input index 4, merged into index 1).
+if python3 - "$WORK/pts.cells" <<'PY'
+import sys
+V=[];C=[]
+for line in open(sys.argv[1]):
+    t=line.split()
+    if not t or t[0].startswith('#'): continue
+    if t[0]=='v': V.append([float(x) for x in t[1:]])
+    if t[0]=='c': C.append([int(x) for x in t[1:]])
+def det(a,b,c,d):
+    u=[b[i]-a[i] for i in range(3)];v=[c[i]-a[i] for i in range(3)];w=[d[i]-a[i] for i in range(3)]
+    return u[0]*(v[1]*w[2]-v[2]*w[1])-u[1]*(v[0]*w[2]-v[2]*w[0])+u[2]*(v[0]*w[1]-v[1]*w[0])
+ok=all(det(*[V[i] for i in c])>0 for c in C) and all(4 not in c for c in C)
+vol=sum(det(*[V[i] for i in c]) for c in C)/6
+sys.exit(0 if ok and abs(vol-1/6)<1e-12 else 1)
+PY
+then echo "ok: cells use input indices, positive, fill the hull"; else echo "FAIL: cells do not refer to input points correctly"; failures=$((failures+1)); fi
 
 # Bad input: one line on stderr, exit 2.
 printf '0 0 0\n1 0 0\n0 1 0\n1 1 0\n2 3 0\n' > "$WORK/flat.xyz"

@@ -20,13 +20,13 @@ expect_exit() {
   fi
 }
 
-# expect_stderr PATTERN DESCRIPTION: the last command's stderr matches PATTERN (grep -E) and is
-# one line.
+# expect_stderr PATTERN DESCRIPTION [multi]: the last command's stderr matches PATTERN (grep -E)
+# and is one line (unless "multi": e.g. a parse error with a caret line under the expression).
 expect_stderr() {
   if ! grep -qE -- "$1" "$WORK/last.err"; then
     echo "FAIL: $2: stderr does not match '$1':"; sed 's/^/  /' "$WORK/last.err" | head -5
     failures=$((failures + 1))
-  elif [ "$(wc -l < "$WORK/last.err")" -gt 1 ] && grep -q error "$WORK/last.err"; then
+  elif [ "${3:-}" != multi ] && [ "$(wc -l < "$WORK/last.err")" -gt 1 ]; then
     echo "FAIL: $2: error message is not one line"; failures=$((failures + 1))
   fi
 }

@@ -1,0 +1,85 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
+# Smoke tests of tessera-mesh and tessera-quality: domains, outputs, contract keys, exit codes.
+. "$(dirname "$0")/cli_lib.sh"
+M="$BIN/tessera-mesh"
+Q="$BIN/tessera-quality"
+
+expect_exit 0 "--list-implicit" -- "$M" --list-implicit
+for name in sphere ellipsoid torus tangle genus2 two-spheres; do
+  grep -q "^$name " "$WORK/last.out" || { echo "FAIL: --list-implicit lacks $name"; failures=$((failures+1)); }
+done
+
+expect_exit 0 "sphere surface" -- "$M" --implicit sphere --facet-size 0.1 --facet-distance 0.01 --surface-only --quiet --out "$WORK/sphere.off" --stats-json "$WORK/s.json"
+json_check "$WORK/s.json" "all(k in j for k in ['vertices','surface_facets','cells','components','euler_characteristic','manifold','watertight','min_facet_angle_deg','max_surface_distance','seconds_total','seconds_refine','seconds_optimize','peak_rss_bytes','status'])" "surface stats keys of the contract"
+json_check "$WORK/s.json" "j['components']==1 and j['euler_characteristic']==2 and j['manifold'] and j['watertight'] and j['status']=='done' and j['min_facet_angle_deg']>=30" "sphere topology and angle"
+[ -s "$WORK/sphere.off" ] && echo "ok: .off written" || { echo "FAIL: no .off"; failures=$((failures+1)); }
+
+expect_exit 0 "two spheres" -- "$M" --implicit two-spheres --facet-size 0.08 --facet-distance 0.008 --surface-only --quiet --stats-json "$WORK/two.json"
+json_check "$WORK/two.json" "j['components']==2 and j['euler_characteristic']==4" "two components"
+expect_exit 0 "torus expression" -- "$M" --implicit-expr "(sqrt(x^2+y^2)-0.7)^2+z^2-0.09" --bounding-radius 1.2 --facet-size 0.08 --facet-distance 0.008 --surface-only --quiet --stats-json "$WORK/te.json"
+json_check "$WORK/te.json" "j['components']==1 and j['euler_characteristic']==0 and j['manifold']" "torus from an expression"
+
+expect_exit 0 "sphere volume" -- "$M" --implicit sphere --facet-size 0.15 --facet-distance 0.015 --cell-size 0.15 --quiet --out "$WORK/ball.mesh" --stats-json "$WORK/v.json"
+json_check "$WORK/v.json" "all(k in j for k in ['min_dihedral_deg','max_dihedral_deg','cells_below_10deg','max_radius_edge_ratio','volume','labels']) and j['cells']>0 and abs(j['volume']-4.18879)/4.18879<0.05" "volume keys and sphere volume"
+expect_exit 0 "tessera-quality on the written mesh" -- "$Q" "$WORK/ball.mesh" --stats-json "$WORK/q.json" --histogram "$WORK/h.svg"
+json_check "$WORK/q.json" "j['cells']>0 and j['inverted_cells']==0 and sum(j['dihedral_histogram'])==6*j['cells']" "quality of the written mesh"
+grep -q "<svg" "$WORK/h.svg" && echo "ok: histogram svg" || { echo "FAIL: no svg"; failures=$((failures+1)); }
+expect_exit 0 "volume to .vtu" -- "$M" --implicit sphere --facet-size 0.2 --facet-distance 0.02 --cell-size 0.2 --quiet --out "$WORK/ball.vtu"
+expect_exit 0 "volume to .msh" -- "$M" --implicit sphere --facet-size 0.2 --facet-distance 0.02 --cell-size 0.2 --quiet --out "$WORK/ball.msh"
+
+# A closed triangle surface: a regular octahedron, volume-meshed.
+cat > "$WORK/octa.off" <<'EOT'
+OFF
+6 8 0
+1 0 0
+-1 0 0
+0 1 0
+0 -1 0
+0 0 1
+0 0 -1
+3 0 2 4
+3 2 1 4
+3 1 3 4
+3 3 0 4
+3 2 0 5
+3 1 2 5
+3 3 1 5
+3 0 3 5
+EOT
+expect_exit 0 "closed surface file, surface only" -- "$M" --surface "$WORK/octa.off" --facet-size 0.2 --facet-distance 0.02 --surface-only --quiet --stats-json "$WORK/o.json"
+json_check "$WORK/o.json" "j['components']==1 and j['euler_characteristic']==2 and j['watertight']" "octahedron topology"
+
+# A labeled image (NRRD raw, uint8): a ball of label 1 in a 24^3 image.
+python3 - "$WORK/ball.nrrd" <<'PY'
+import sys
+n=24
+data=bytes(1 if (i-11.5)**2+(j-11.5)**2+(k-11.5)**2 < 8**2 else 0 for k in range(n) for j in range(n) for i in range(n))
+with open(sys.argv[1],'wb') as f:
+    f.write(b"NRRD0004\ntype: uint8\ndimension: 3\nsizes: 24 24 24\nspacings: 1 1 1\nencoding: raw\n\n")
+    f.write(data)
+PY
+expect_exit 0 "labeled image" -- "$M" --image "$WORK/ball.nrrd" --facet-size 2 --facet-distance 0.5 --cell-size 2 --quiet --stats-json "$WORK/img.json"
+json_check "$WORK/img.json" "j['cells']>0 and '1' in j['labels']" "image labels"
+
+# Bad input: exit 2 and a one-line message that names the problem.
+expect_exit 2 "unknown implicit" -- "$M" --implicit blob --quiet
+expect_stderr "blob" "unknown implicit is named"
+expect_exit 2 "bad expression" -- "$M" --implicit-expr "x^2+*y" --bounding-radius 2 --quiet
+expect_stderr "position 4" "parse error points at the character (first line; a caret line follows)" multi
+expect_exit 2 "bounding radius too small" -- "$M" --implicit-expr "x^2+y^2+z^2-1" --bounding-radius 0.5 --quiet
+expect_stderr "bounding sphere" "bounding radius message"
+expect_exit 2 "expression without radius" -- "$M" --implicit-expr "x^2+y^2+z^2-1" --quiet
+head -n 8 "$WORK/octa.off" > "$WORK/trunc.off"
+expect_exit 2 "truncated surface file" -- "$M" --surface "$WORK/trunc.off" --quiet
+printf 'OFF\n4 2 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 1 2\n3 0 1 3\n' > "$WORK/open.off"
+expect_exit 2 "open surface" -- "$M" --surface "$WORK/open.off" --quiet
+expect_stderr "edge|open|boundary" "open surface names an edge"
+expect_exit 2 "no domain" -- "$M" --facet-size 0.1 --quiet
+expect_exit 2 "two domains" -- "$M" --implicit sphere --surface "$WORK/octa.off" --quiet
+expect_exit 2 "bad output extension" -- "$M" --implicit sphere --out "$WORK/x.png" --quiet
+expect_exit 2 "bad facet angle" -- "$M" --implicit sphere --facet-angle 75 --quiet
+printf 'NRRD0004\ntype: uint8\ndimension: 3\nsizes: 4 4 4\nencoding: raw\n\n' > "$WORK/short.nrrd"
+expect_exit 2 "truncated image" -- "$M" --image "$WORK/short.nrrd" --quiet
+expect_exit 2 "tessera-quality on a missing file" -- "$Q" "$WORK/none.mesh"
+finish
