@@ -72,6 +72,15 @@ int run(Options& o) {
   }
   Timer total;
   const auto oracle = make_oracle(o);
+  // Without a size or distance bound the angle and manifold criteria alone can stop on a mesh of
+  // the wrong topology (the tangle came out as 3 spheres); never hand that to a user silently.
+  if (o.mesh.facet.size == 0 && o.mesh.facet.distance == 0 && !o.mesh.facet.size_field) {
+    o.mesh.facet.size = oracle->bounding_sphere().radius / 20;
+    o.mesh.facet.distance = o.mesh.facet.size / 10;
+    log::warning("tessera-mesh: no --facet-size or --facet-distance given: using --facet-size ",
+                 o.mesh.facet.size, " --facet-distance ", o.mesh.facet.distance,
+                 " (bounding radius / 20 and a tenth of it)");
+  }
   if (!o.quiet) {
     o.mesh.progress = [](const refine::MeshProgress& p) {
       log::progress("tessera-mesh: ", p.phase, ": ", p.vertices, " vertices, ", p.surface_facets,

@@ -326,9 +326,11 @@ std::vector<InitialPoint> ImplicitOracle::initial_points(std::size_t n_hint) con
       }
   auto edge_ends = [&](const Edge& e) {
     const std::size_t i = e.node % M, j = (e.node / M) % M, k = e.node / (M * M);
+    // Both ends from node_point(), exactly the points whose values classified the edge: a + h
+    // rounds differently, and on a node that lies on the surface (the sphere through the grid
+    // node (0.6, 0.8, 0)) the sign could flip and the crossing vanish.
     const Point3 a = node_point(i, j, k);
-    Point3 b = a;
-    b[std::size_t(e.axis)] += h;
+    const Point3 b = node_point(i + (e.axis == 0), j + (e.axis == 1), k + (e.axis == 2));
     return std::make_pair(a, b);
   };
   auto edge_cell = [&](const Edge& e) {

@@ -310,3 +310,16 @@ TEST_CASE("implicit_oracle: intersect_all returns every crossing in order") {
   CHECK(y[0].point.x == doctest::Approx(-0.9).epsilon(1e-3));
   CHECK(two.intersect_all({-1.5, 1.0, 0}, {1.5, 1.0, 0}, nullptr, 0) == 0);
 }
+
+TEST_CASE("implicit oracle regression: initial_points_many_hints_grid_node_on_sphere") {
+  // The unit sphere passes through grid nodes such as (0.6, 0.8, 0) of the 48^3 grid over the
+  // radius-1.6 cube. The edge's far end used to be recomputed as a + h, which rounds differently
+  // from the node value that classified the edge, so a sign change had no crossing and
+  // initial_points(400) tripped an internal assertion.
+  const auto o = ImplicitOracle::from_catalog("sphere");
+  for (std::size_t n : {200u, 400u, 1000u}) {
+    const auto pts = o.initial_points(n);
+    CHECK(pts.size() >= std::min<std::size_t>(n, 200));
+    for (const auto& p : pts) CHECK(std::abs(norm(p.point) - 1.0) <= 4 * o.accuracy());
+  }
+}

@@ -17,6 +17,8 @@ json_check "$WORK/s.json" "j['components']==1 and j['euler_characteristic']==2 a
 
 expect_exit 0 "two spheres" -- "$M" --implicit two-spheres --facet-size 0.08 --facet-distance 0.008 --surface-only --quiet --stats-json "$WORK/two.json"
 json_check "$WORK/two.json" "j['components']==2 and j['euler_characteristic']==4" "two components"
+expect_exit 0 "tangle with no size criterion (default size keeps the topology)" -- "$M" --implicit tangle --surface-only --quiet --stats-json "$WORK/tg.json"
+json_check "$WORK/tg.json" "j['components']==1 and j['euler_characteristic']==-8 and j['manifold']" "tangle genus 5 by default"
 expect_exit 0 "torus expression" -- "$M" --implicit-expr "(sqrt(x^2+y^2)-0.7)^2+z^2-0.09" --bounding-radius 1.2 --facet-size 0.08 --facet-distance 0.008 --surface-only --quiet --stats-json "$WORK/te.json"
 json_check "$WORK/te.json" "j['components']==1 and j['euler_characteristic']==0 and j['manifold']" "torus from an expression"
 
