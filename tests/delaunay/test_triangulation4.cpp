@@ -360,7 +360,9 @@ TEST_CASE("triangulation4: a heavier point at a vertex's place hides it") {
   Triangulation4Options o;
   o.weighted = true;
   Triangulation4 t(o);
-  auto pts = random_points4(scaled(100), Distribution::uniform, 31);
+  // At least 64 points whatever the scale: the test addresses points 10, 20 and 30 (fixture that
+  // caught it: TESSERA_TEST_SCALE=0.1 under ASan made 10 points and read past the end).
+  auto pts = random_points4(std::max<std::size_t>(scaled(100), 64), Distribution::uniform, 31);
   t.insert(pts, std::vector<double>(pts.size(), 0.001));
   const Index heavy = t.insert(pts[10], 0.01);
   CHECK(t.status(heavy) == VertexStatus4::Live);

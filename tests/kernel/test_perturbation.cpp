@@ -240,7 +240,9 @@ TEST_CASE(
   std::mt19937_64 rng(3);
   // planes with different normals: generic, vertical (xy projection degenerate), axis-parallel
   const std::array<std::array<int, 3>, 3> planes{{{1, 1, 1}, {1, -1, 0}, {0, 0, 1}}};
-  const int trials = 100 * env_scale();
+  // Never fewer trials than the default scale: the degenerate-case count below needs them
+  // (TESSERA_TEST_SCALE=0.1 under ASan gave 2 degenerate cases and failed the count).
+  const int trials = 100 * std::max(4, env_scale());
   for (const auto& n : planes) {
     // integer points of the plane n.x = 0 in a small box
     std::vector<Point3> pl;
