@@ -27,7 +27,10 @@ namespace {
 double test_scale() {
   const char* s = std::getenv("TESSERA_TEST_SCALE");
   const double v = s ? std::atof(s) : 1.0;
-  return v > 0 ? v : 1.0;
+  // Below 1 is treated as 1: the sanitizer stage's 0.1 left too few points for hidden weighted
+  // points to occur and for the tests that address point 30 (both failed under ASan). Scale 1
+  // takes about 7 s CPU under ASan+UBSan.
+  return v >= 1 ? v : 1.0;
 }
 
 std::size_t scaled(std::size_t n) { return std::max<std::size_t>(8, std::size_t(double(n) * test_scale())); }
