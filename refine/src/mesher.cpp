@@ -9,6 +9,7 @@
 #include "extract.h"
 #include "tessera/common/error.h"
 #include "tessera/common/log.h"
+#include "tessera/refine/mesh_complex.h"
 #include "tessera/refine/restricted_complex.h"
 #include "tessera/delaunay/triangulation3.h"
 
@@ -43,18 +44,6 @@ struct CellItem {
   double key;  // circumradius^2
   Index cell;
   std::uint32_t stamp;
-};
-
-// Collects the cells one insertion destroys and creates.
-class Collector : public delaunay::Triangulation3Observer {
- public:
-  std::vector<Index> destroyed, created;
-  void cells_destroyed(std::span<const Index> cells) override {
-    destroyed.insert(destroyed.end(), cells.begin(), cells.end());
-  }
-  void cells_created(std::span<const Index> cells) override {
-    created.insert(created.end(), cells.begin(), cells.end());
-  }
 };
 
 // Approximate max-priority queue of bad cells: buckets by quarter octaves of the key (the
@@ -97,8 +86,9 @@ class CellQueue {
 
 class Refiner {
  public:
-  Refiner(const oracles::Oracle& oracle, const MeshOptions& opt)
-      : oracle_(oracle), opt_(opt), rc_(dt_, oracle) {}
+  Refiner(MeshComplex& mc, const MeshOptions& opt)
+      : oracle_(mc.oracle()), opt_(opt), mc_(mc), dt_(mc.triangulation()), rc_(mc.complex()),
+        changes_(mc.changes()) {}
 
   MeshResult run();
 
@@ -116,12 +106,10 @@ class Refiner {
 
   const oracles::Oracle& oracle_;
   const MeshOptions& opt_;
-  delaunay::Triangulation3 dt_{delaunay::Triangulation3::Kind::delaunay};
-  RestrictedComplex rc_;
-  ComplexChanges changes_;
-  Collector collector_;
-  std::vector<Index>& destroyed_ = collector_.destroyed;
-  std::vector<Index>& created_ = collector_.created;
+  MeshComplex& mc_;
+  const delaunay::Triangulation3& dt_;
+  const RestrictedComplex& rc_;
+  const ComplexChanges& changes_;
   std::priority_queue<FacetItem> facet_queue_;
   CellQueue cell_queue_;
   std::vector<Index> dirty_vertices_;
@@ -138,16 +126,12 @@ class Refiner {
 };
 
 Index Refiner::insert(const Point3& p, Index hint, VertexKind kind) {
-  destroyed_.clear();
-  created_.clear();
   delaunay::InsertOutcome outcome = delaunay::InsertOutcome::inserted;
-  const Index v = dt_.insert(p, hint, &outcome);
+  const Index v = mc_.insert(p, hint, kind, &outcome);
   if (outcome != delaunay::InsertOutcome::inserted) {
     ++duplicates_;
     return NONE;
   }
-  rc_.set_vertex_kind(v, kind);
-  rc_.update(destroyed_, created_, changes_);
   absorb();
   if (kind == VertexKind::Surface) ++surface_inserted_;
   if (kind == VertexKind::Volume) ++volume_inserted_;
@@ -290,23 +274,10 @@ void Refiner::report(const char* phase) {
 }
 
 void Refiner::bootstrap() {
-  const oracles::Sphere3 bs = oracle_.bounding_sphere();
-  const double R = std::max(bs.radius, 1e-300);
-  // Far points: the corners of a cube of half-side 4R around the centre (> 3R away, see
-  // restricted_complex.h).
-  std::vector<Point3> far;
-  for (int i = 0; i < 8; ++i)
-    far.push_back(bs.center + Point3{(i & 1) ? 4 * R : -4 * R, (i & 2) ? 4 * R : -4 * R,
-                                     (i & 4) ? 4 * R : -4 * R});
-  const std::vector<Index> ids = dt_.insert(std::span<const Point3>(far));
-  for (Index v : ids) rc_.set_vertex_kind(v, VertexKind::Far);
-  far_count_ = dt_.number_of_vertices();
-  dt_.set_observer(&collector_);
-  created_.clear();
-  for (std::size_t c = 0; c < dt_.cell_capacity(); ++c)
-    if (dt_.is_cell_alive(Index(c))) created_.push_back(Index(c));
-  destroyed_.clear();
-  rc_.update(destroyed_, created_, changes_);
+  if (dt_.number_of_vertices() != 0)
+    throw InvalidInput("mesh_domain: the MeshComplex given must be empty");
+  mc_.insert_far_points();
+  far_count_ = mc_.far_vertices();
   absorb();
   const auto init = oracle_.initial_points(std::max<std::size_t>(opt_.initial_points, 1));
   if (init.empty()) throw InvalidInput("mesh_domain: the oracle returned no initial point");
@@ -363,21 +334,7 @@ MeshResult Refiner::run() {
   res.seconds_refine = seconds_since(t0_);
   if (res.seconds_surface == 0) res.seconds_surface = res.seconds_refine;
 
-  const auto t1 = Clock::now();
-  res.surface = detail::extract_surface(dt_, rc_, &res.surface_balls);
-  if (opt_.measure) {
-    res.surface_stats = surface_topology(res.surface);
-    res.surface_stats.max_center_distance = detail::max_center_distance(dt_, rc_);
-    res.surface_stats.max_surface_distance = detail::max_surface_distance(res.surface, oracle_);
-  }
-  if (!opt_.surface_only) res.volume = detail::extract_volume(dt_, rc_, res.volume_measure);
-  if (opt_.validate) {
-    delaunay::Triangulation3Report report;
-    res.triangulation_valid = dt_.validate(&report);
-    res.validation_message = report.message;
-    if (res.triangulation_valid) res.complex_valid = rc_.validate(res.validation_message);
-  }
-  res.seconds_extract = seconds_since(t1);
+  extract_result(mc_, opt_, res);
   res.surface_vertices_inserted = surface_inserted_;
   res.volume_vertices_inserted = volume_inserted_;
   res.far_vertices = far_count_;
@@ -392,10 +349,42 @@ MeshResult Refiner::run() {
 }  // namespace
 
 MeshResult mesh_domain(const oracles::Oracle& oracle, const MeshOptions& options) {
+  MeshComplex mc(oracle);
+  return mesh_domain(mc, options);
+}
+
+MeshResult mesh_domain(MeshComplex& complex, const MeshOptions& options) {
   validate(options.facet);
   if (!options.surface_only) validate(options.cell);
-  Refiner r(oracle, options);
+  Refiner r(complex, options);
   return r.run();
+}
+
+void extract_result(const MeshComplex& mc, const MeshOptions& opt, MeshResult& res) {
+  using Clock = std::chrono::steady_clock;
+  const auto t1 = Clock::now();
+  const delaunay::Triangulation3& dt = mc.triangulation();
+  const RestrictedComplex& rc = mc.complex();
+  res.surface_balls.clear();
+  res.surface = detail::extract_surface(dt, rc, &res.surface_balls);
+  if (opt.measure) {
+    res.surface_stats = surface_topology(res.surface);
+    res.surface_stats.max_center_distance = detail::max_center_distance(dt, rc);
+    res.surface_stats.max_surface_distance = detail::max_surface_distance(res.surface, mc.oracle());
+  }
+  res.volume = TetMesh{};
+  res.volume_measure = 0;
+  if (!opt.surface_only) res.volume = detail::extract_volume(dt, rc, res.volume_measure);
+  res.triangulation_valid = res.complex_valid = true;
+  res.validation_message.clear();
+  if (opt.validate) {
+    delaunay::Triangulation3Report report;
+    res.triangulation_valid = dt.validate(&report);
+    res.validation_message = report.message;
+    if (res.triangulation_valid) res.complex_valid = rc.validate(res.validation_message);
+  }
+  res.missed_crossings = rc.missed_crossings();
+  res.seconds_extract = std::chrono::duration<double>(Clock::now() - t1).count();
 }
 
 }  // namespace tessera::refine

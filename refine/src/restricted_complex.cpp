@@ -32,6 +32,24 @@ Point3 tetrahedron_circumcenter(const Point3& a, const Point3& b, const Point3& 
   }
 }
 
+Point3 tetrahedron_orthocenter(const WeightedPoint3& a, const WeightedPoint3& b,
+                               const WeightedPoint3& c, const WeightedPoint3& d) {
+  // Equal power distance: 2 (x - a) . (q - a) = |q - a|^2 - w_q + w_a for q in {b, c, d}.
+  const Point3 ba = b.p - a.p, ca = c.p - a.p, da = d.p - a.p;
+  const double lb = squared_norm(ba) - b.w + a.w, lc = squared_norm(ca) - c.w + a.w,
+               ld = squared_norm(da) - d.w + a.w;
+  const Point3 cxd = cross(ca, da), dxb = cross(da, ba), bxc = cross(ba, ca);
+  const double det = dot(ba, cxd);
+  const double s = 0.5 / det;
+  const Point3 center = a.p + s * (lb * cxd + lc * dxb + ld * bxc);
+  if (is_finite(center)) return center;
+  try {
+    return kernel::orthocenter(a, b, c, d);
+  } catch (const InvalidInput&) {
+    return center;
+  }
+}
+
 Point3 triangle_circumcenter(const Point3& a, const Point3& b, const Point3& c) {
   const Point3 ba = b - a, ca = c - a;
   const Point3 n = cross(ba, ca);
@@ -53,7 +71,7 @@ constexpr int kFacetVertex[4][3] = {
 
 RestrictedComplex::RestrictedComplex(const delaunay::Triangulation3& dt,
                                      const oracles::Oracle& oracle)
-    : dt_(dt), oracle_(oracle) {}
+    : dt_(dt), oracle_(oracle), weighted_(dt.is_regular()) {}
 
 void RestrictedComplex::set_vertex_kind(Index v, VertexKind kind) {
   if (v >= kind_.size()) {
@@ -83,6 +101,14 @@ void RestrictedComplex::grow_cells(std::size_t n) {
   facet_of_.resize(4 * m, NONE);
 }
 
+Point3 RestrictedComplex::cell_center(Index c) const {
+  const Index v0 = dt_.vertex(c, 0), v1 = dt_.vertex(c, 1), v2 = dt_.vertex(c, 2), v3 = dt_.vertex(c, 3);
+  if (weighted_)
+    return tetrahedron_orthocenter({dt_.point(v0), dt_.weight(v0)}, {dt_.point(v1), dt_.weight(v1)},
+                                   {dt_.point(v2), dt_.weight(v2)}, {dt_.point(v3), dt_.weight(v3)});
+  return tetrahedron_circumcenter(dt_.point(v0), dt_.point(v1), dt_.point(v2), dt_.point(v3));
+}
+
 void RestrictedComplex::evaluate_cell(Index c) {
   ++stamp_[c];
   round_[c] = round_counter_;
@@ -98,8 +124,8 @@ void RestrictedComplex::evaluate_cell(Index c) {
   // Plain double: labels and conflict tests tolerate its error; the surface ball centres do not
   // depend on it beyond the choice of the segment (see evaluate_facet).
   Ball& b = ball_[c];
-  b.center = tetrahedron_circumcenter(p0, dt_.point(v1), dt_.point(v2), dt_.point(v3));
-  b.r2 = squared_distance(b.center, p0);
+  b.center = cell_center(c);
+  b.r2 = squared_distance(b.center, p0) - dt_.weight(v0);
   const bool far = vertex_kind(v0) == VertexKind::Far || vertex_kind(v1) == VertexKind::Far ||
                    vertex_kind(v2) == VertexKind::Far || vertex_kind(v3) == VertexKind::Far;
   far_[c] = far ? 1 : 0;
@@ -119,7 +145,9 @@ void RestrictedComplex::evaluate_facet(Index c, int k, ComplexChanges& changes) 
   // The dual edge, projected onto the facet's Voronoi line (robust triangle circumcenter and
   // normal), so that c_f is equidistant from the facet's vertices even when a cell circumcenter
   // is ill-conditioned (slivers, cells reaching the far points).
-  const Point3 tc = kernel::circumcenter(p, q, r);
+  const Point3 tc = weighted_ ? kernel::orthosphere({p, dt_.weight(fv[0])}, {q, dt_.weight(fv[1])},
+                                                     {r, dt_.weight(fv[2])}).center
+                              : kernel::circumcenter(p, q, r);
   const Point3 nrm = cross(q - p, r - p);
   const double inv = 1.0 / squared_norm(nrm);
   const Point3& ca = from_c ? ball_[c].center : ball_[n].center;
@@ -146,7 +174,7 @@ void RestrictedComplex::evaluate_facet(Index c, int k, ComplexChanges& changes) 
   const int m = delaunay::facet_index(dt_.mirror_facet(delaunay::facet_name(c, k)));
   f.index = {std::uint8_t(k), std::uint8_t(m)};
   f.center = hit->point;
-  f.radius2 = squared_distance(f.center, dt_.point(f.v[0]));
+  f.radius2 = squared_distance(f.center, dt_.point(f.v[0])) - dt_.weight(f.v[0]);
   f.patch = hit->patch;
   f.alive = true;
   facet_of_[4 * std::size_t(c) + k] = id;
@@ -269,8 +297,7 @@ bool RestrictedComplex::validate(std::string& message) const {
         v[k] = dt_.vertex(c, k);
         far = far || vertex_kind(v[k]) == VertexKind::Far;
       }
-      const Point3 cc = tetrahedron_circumcenter(dt_.point(v[0]), dt_.point(v[1]), dt_.point(v[2]),
-                                                 dt_.point(v[3]));
+      const Point3 cc = cell_center(c);
       if (!(cc == ball_[c].center) && is_finite(cc)) return fail("stale circumcenter of cell " + std::to_string(c));
       const int lab = (far || !is_finite(cc)) ? 0 : oracle_.label(cc);
       if (lab != label_[c]) return fail("stale label of cell " + std::to_string(c));

@@ -115,6 +115,19 @@ struct MeshResult {
 /// the budgets stop it and `status` says so.
 MeshResult mesh_domain(const oracles::Oracle& oracle, const MeshOptions& options);
 
+class MeshComplex;
+
+/// As above, refining into `complex` (which must be empty, built over the oracle to mesh) and
+/// leaving the triangulation and restricted complex there for the optimizers (optimize/). A
+/// regular `complex` (Triangulation3::Kind::regular) gives the same mesh up to the
+/// perturbation of degenerate cases, and is what sliver exudation needs.
+MeshResult mesh_domain(MeshComplex& complex, const MeshOptions& options);
+
+/// Rebuilds the outputs of `result` (surface, surface balls, volume, volume_measure, surface
+/// stats, validation, missed_crossings, seconds_extract) from the current state of `complex`,
+/// e.g. after an optimizer changed it. The other fields are left as they are.
+void extract_result(const MeshComplex& complex, const MeshOptions& options, MeshResult& result);
+
 /// Measures a triangle surface (components, Euler characteristic, manifoldness, orientation,
 /// min angle). Distances are left at 0 (they need the oracle).
 SurfaceStats surface_topology(const TriangleSurface& surface);

@@ -21,6 +21,9 @@
 ///   Voronoi line (robust triangle circumcenter of kernel/constructions.h and facet normal), so
 ///   c_f is equidistant from the facet's vertices even when a cell circumcenter, computed in
 ///   plain double, is ill-conditioned.
+/// - Over a regular triangulation (sliver exudation gives vertices weights) "circumcenter" reads
+///   "orthocenter" everywhere: labels at the dual power-diagram vertices, dual edges on the
+///   facet's power line, radii as power radii (|c - p|^2 - w_p).
 /// - Cell circumcenters are plain double (Cramer): they only decide labels and approximate
 ///   conflict tests; every combinatorial decision of the triangulation stays exact.
 /// - Far vertices: the refiner first inserts a few bounding points far from the domain (at more
@@ -106,6 +109,8 @@ class RestrictedComplex {
   std::uint32_t stamp(Index c) const { return stamp_[c]; }
   /// True when finite cell c has a far or infinite vertex.
   bool touches_far(Index c) const { return far_[c] != 0; }
+  /// Number of cell slots with a record (>= the triangulation's cell capacity after update()).
+  std::size_t cell_capacity() const { return label_.size(); }
   /// Record id of the restricted facet k of cell c, or NONE.
   Index facet_of(Index c, int k) const { return facet_of_[4 * std::size_t(c) + k]; }
 
@@ -131,6 +136,7 @@ class RestrictedComplex {
 
  private:
   void grow_cells(std::size_t n);
+  Point3 cell_center(Index c) const;
   void evaluate_cell(Index c);
   void evaluate_facet(Index c, int k, ComplexChanges& changes);
   void release_facet(Index id, ComplexChanges& changes);
@@ -154,11 +160,17 @@ class RestrictedComplex {
   std::size_t live_facets_ = 0;
   std::uint32_t round_counter_ = 0;
   std::size_t missed_ = 0;
+  bool weighted_ = false;  // a regular triangulation: orthocenters instead of circumcenters
 };
 
 /// Circumcenter of the tetrahedron a, b, c, d in double precision (Cramer's rule on the
 /// translated 3x3 system); the result is not finite for a flat tetrahedron.
 Point3 tetrahedron_circumcenter(const Point3& a, const Point3& b, const Point3& c, const Point3& d);
+
+/// Orthocenter (weighted circumcenter: equal power distance to the four weighted points) of a
+/// weighted tetrahedron in double precision, with the kernel's exact fallback when not finite.
+Point3 tetrahedron_orthocenter(const WeightedPoint3& a, const WeightedPoint3& b,
+                               const WeightedPoint3& c, const WeightedPoint3& d);
 
 /// Circumcenter of the triangle a, b, c in double precision.
 Point3 triangle_circumcenter(const Point3& a, const Point3& b, const Point3& c);
