@@ -44,6 +44,8 @@ OptimizeReport optimize_mesh(refine::MeshComplex& complex, const OptimizeOptions
   if (needs_regular(seq) && !complex.triangulation().is_regular())
     throw InvalidInput("optimize: exude needs a regular mesh complex");
   Relocator r(complex);
+  r.min_facet_angle_deg = options.facet_angle_deg;
+  r.allow_surface_flips = options.allow_surface_flips;
   OptimizeReport rep;
   rep.min_dihedral_before = r.global_min_dihedral();
   rep.min_dihedral_after = rep.min_dihedral_before;

@@ -36,10 +36,13 @@ VertexRole Relocator::role(Index v) const {
   if (!dt.is_vertex(v)) return VertexRole::Fixed;
   const VertexKind kind = rc.vertex_kind(v);
   if (kind == VertexKind::Far) return VertexRole::Fixed;
+  // Cells with a far vertex are outside the domain (label 0): they do not count for quality,
+  // and the surface rule guards what a move does to them. Only an interior vertex attached to a
+  // far point (a domain that nearly touches its bounding sphere) is left alone.
   thread_local std::vector<Index> cells;
   dt.incident_cells(v, cells);
   for (Index c : cells)
-    if (dt.is_infinite_cell(c) || rc.touches_far(c)) return VertexRole::Fixed;
+    if (dt.is_infinite_cell(c) || (kind == VertexKind::Volume && rc.touches_far(c))) return VertexRole::Fixed;
   const auto& facets = rc.vertex_facets(v);
   if (kind == VertexKind::Volume) return facets.empty() ? VertexRole::Interior : VertexRole::Fixed;
   if (facets.empty()) return VertexRole::Fixed;  // a surface sample without restricted facets
@@ -145,6 +148,53 @@ double Relocator::created_min() const {
   return m;
 }
 
+bool Relocator::surface_ok(Index v, const Point3& v_pos) const {
+  // Released and created facets are multisets (an operation in several steps, a move by
+  // removal and insertion, releases and recreates the facets of its intermediate cells): what
+  // changed is their difference; facets in both that contain v changed shape only.
+  const auto& rel = mc_.released_facets();
+  const auto& cre = mc_.created_facets();
+  thread_local std::vector<refine::FacetKey> gone, added, kept;
+  gone.clear();
+  added.clear();
+  kept.clear();
+  std::set_difference(rel.begin(), rel.end(), cre.begin(), cre.end(), std::back_inserter(gone));
+  std::set_difference(cre.begin(), cre.end(), rel.begin(), rel.end(), std::back_inserter(added));
+  std::set_intersection(rel.begin(), rel.end(), cre.begin(), cre.end(), std::back_inserter(kept));
+  const auto& dt = triangulation();
+  const auto& rc = restricted();
+  auto has_v = [&](const refine::FacetKey& k) { return k.v[0] == v || k.v[1] == v || k.v[2] == v; };
+  auto old_pos = [&](Index u) -> const Point3& { return u == v ? v_pos : dt.point(u); };
+  auto angle_then = [&](const refine::FacetKey& k) {
+    return min_triangle_angle_deg(old_pos(k.v[0]), old_pos(k.v[1]), old_pos(k.v[2]));
+  };
+  auto angle_now = [&](const refine::FacetKey& k) {
+    return min_triangle_angle_deg(dt.point(k.v[0]), dt.point(k.v[1]), dt.point(k.v[2]));
+  };
+  double old_angle = 180, new_angle = 180;
+  for (const refine::FacetKey& k : kept)
+    if (has_v(k) && dt.point(v) != v_pos) {
+      old_angle = std::min(old_angle, angle_then(k));
+      new_angle = std::min(new_angle, angle_now(k));
+    }
+  if (!gone.empty() || !added.empty()) {
+    if (!allow_surface_flips || gone.size() != added.size()) return false;
+    for (const refine::FacetKey& k : gone) old_angle = std::min(old_angle, angle_then(k));
+    for (const refine::FacetKey& k : added) {
+      for (Index u : k.v)
+        if (rc.vertex_kind(u) != VertexKind::Surface) return false;
+      bool known_pair = false;
+      for (const refine::FacetKey& r : gone)
+        known_pair = known_pair || (r.label_lo == k.label_lo && r.label_hi == k.label_hi);
+      if (!known_pair) return false;
+      new_angle = std::min(new_angle, angle_now(k));
+    }
+    for (Index u : mc_.changes().touched_vertices)
+      if (!rc.vertex_is_manifold(u)) return false;
+  }
+  return new_angle >= std::min(old_angle, min_facet_angle_deg);
+}
+
 bool Relocator::rule_holds(const Acceptance& rule, double old_min, double new_min) const {
   if (rule.mode == Acceptance::Mode::improve) return new_min > old_min;
   return new_min >= std::min(old_min, rule.floor_deg);
@@ -161,7 +211,7 @@ bool Relocator::try_move(Index v, const Point3& p, const Acceptance& rule, doubl
     ++counters.refused_lost;
     return false;
   }
-  if (mc_.surface_changed()) {
+  if (!surface_ok(v, old)) {
     mc_.move(v, old);
     ++counters.refused_surface;
     return false;
@@ -188,7 +238,7 @@ bool Relocator::try_weight(Index v, double w, const Acceptance& rule, bool keep,
     ++counters.refused_lost;
     return false;
   }
-  if (mc_.surface_changed()) {
+  if (!surface_ok(v, dt.point(v))) {
     mc_.set_weight(v, old_w);
     ++counters.refused_surface;
     return false;

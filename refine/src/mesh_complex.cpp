@@ -15,7 +15,7 @@ namespace tessera::refine {
 struct MeshComplex::Collector : public delaunay::Triangulation3Observer {
   explicit Collector(MeshComplex& mc) : mc(mc) {}
   MeshComplex& mc;
-  std::vector<Index> destroyed, created, pending;
+  std::vector<Index> destroyed, created, pending, ids;
   std::vector<int> destroyed_labels;
   std::vector<std::array<Index, 4>> destroyed_vertices;
   std::vector<FacetKey> released, created_keys;
@@ -37,12 +37,18 @@ struct MeshComplex::Collector : public delaunay::Triangulation3Observer {
   void cells_destroyed(std::span<const Index> cells) override {
     const RestrictedComplex& rc = mc.rc_;
     pending.assign(cells.begin(), cells.end());
-    for (Index c : cells) {
+    // A facet between two destroyed cells is one release: collect record ids once each.
+    ids.clear();
+    for (Index c : cells)
       if (c < rc.cell_capacity())
         for (int k = 0; k < 4; ++k) {
           const Index id = rc.facet_of(c, k);
-          if (id != NONE) released.push_back(mc.key(id));
+          if (id != NONE) ids.push_back(id);
         }
+    std::sort(ids.begin(), ids.end());
+    ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+    for (Index id : ids) released.push_back(mc.key(id));
+    for (Index c : cells) {
       if (made_here(c)) continue;
       destroyed.push_back(c);
       const Index* cv = mc.dt_.cell_vertices(c);

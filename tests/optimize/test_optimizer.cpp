@@ -32,18 +32,10 @@ refine::MeshOptions options(double size) {
   return o;
 }
 
-std::set<std::array<Index, 3>> surface_triangles(const refine::MeshComplex& mc) {
-  std::set<std::array<Index, 3>> out;
-  const auto& rc = mc.complex();
-  for (std::size_t id = 0; id < rc.facet_capacity(); ++id)
-    if (rc.facet(Index(id)).alive) out.insert(mc.key(Index(id)).v);
-  return out;
-}
-
 struct Outcome {
   optimize::OptimizeReport report;
   optimize::QualityReport before, after;
-  bool same_surface = false, valid = false, complex_valid = false;
+  bool valid = false, complex_valid = false;
   refine::SurfaceStats surface_before, surface_after;
 };
 
@@ -58,11 +50,9 @@ Outcome run(const char* name, double size, const std::string& list) {
   Outcome out;
   out.before = optimize::mesh_quality(res.volume);
   out.surface_before = res.surface_stats;
-  const auto tri0 = surface_triangles(mc);
   optimize::OptimizeOptions oo;
   oo.sequence = seq;
   out.report = optimize::optimize_mesh(mc, oo);
-  out.same_surface = surface_triangles(mc) == tri0;
   refine::MeshOptions check = mo;
   check.validate = true;
   refine::extract_result(mc, check, res);
@@ -88,7 +78,14 @@ Outcome run(const char* name, double size, const std::string& list) {
 void check_safe(const Outcome& o) {
   CHECK(o.valid);
   CHECK(o.complex_valid);
-  CHECK(o.same_surface);
+  // The surface may be re-triangulated locally (relocation.h) but keeps its topology, its
+  // triangle count, its vertices, and the facet-angle criterion (30 degrees).
+  CHECK(o.surface_after.facets == o.surface_before.facets);
+  CHECK(o.surface_after.vertices == o.surface_before.vertices);
+  CHECK(o.surface_after.components == o.surface_before.components);
+  CHECK(o.surface_after.watertight);
+  CHECK(o.surface_after.oriented);
+  CHECK(o.surface_after.min_facet_angle_deg >= std::min(o.surface_before.min_facet_angle_deg, 30.0));
   CHECK(o.after.inverted_cells == 0);
   CHECK(o.after.min_dihedral_deg >= o.before.min_dihedral_deg);
   CHECK(o.surface_after.euler_characteristic == o.surface_before.euler_characteristic);
@@ -97,6 +94,36 @@ void check_safe(const Outcome& o) {
 }
 
 }  // namespace
+
+TEST_CASE("optimizer: without surface flips every pass keeps the surface triangles identical") {
+  const auto oracle = oracles::ImplicitOracle::from_catalog("torus");
+  refine::MeshComplex mc(oracle, delaunay::Triangulation3::Kind::regular);
+  refine::mesh_domain(mc, options(0.1));
+  auto triangles = [&] {
+    std::set<std::array<Index, 3>> out;
+    const auto& rc = mc.complex();
+    for (std::size_t id = 0; id < rc.facet_capacity(); ++id)
+      if (rc.facet(Index(id)).alive) out.insert(mc.key(Index(id)).v);
+    return out;
+  };
+  const auto before = triangles();
+  optimize::Relocator r(mc);
+  r.allow_surface_flips = false;
+  const double m0 = r.global_min_dihedral();
+  optimize::OdtOptions odt;
+  odt.sweep.max_iterations = 3;
+  const auto a = optimize::odt(r, odt);
+  const auto b = optimize::perturb(r);
+  const auto c = optimize::exude(r);
+  CHECK(triangles() == before);
+  CHECK(a.counters.accepted > 0);
+  CHECK(b.counters.accepted > 0);
+  CHECK(r.global_min_dihedral() >= m0);
+  CHECK(c.min_dihedral_after >= b.min_dihedral_after);
+  CHECK(mc.triangulation().validate());
+  std::string msg;
+  CHECK_MESSAGE(mc.complex().validate(msg), msg);
+}
 
 TEST_CASE("optimizer: parse_optimizers keeps the canonical order and rejects bad names") {
   const auto s = optimize::parse_optimizers("exude,odt");
@@ -112,7 +139,18 @@ TEST_CASE("optimizer: each pass alone is safe and does not lower the minimum dih
   for (const char* list : {"odt", "lloyd", "perturb", "exude"}) check_safe(run("sphere", 0.1, list));
 }
 
-TEST_CASE("optimizer: odt,perturb,exude on the sphere") {
-  const Outcome o = run("sphere", 0.05, "odt,perturb,exude");
-  check_safe(o);
+// The issue's bounds: after odt,perturb,exude at cell size 0.05 no dihedral angle below 15 or
+// above 165 degrees. Under TESSERA_TEST_SCALE < 1 (the sanitizer stage) only the sphere at a
+// coarser size runs, with the safety checks.
+TEST_CASE("optimizer: odt,perturb,exude on sphere, torus and tangle reach 15..165 degrees") {
+  const char* s = std::getenv("TESSERA_TEST_SCALE");
+  const bool small = s && std::atof(s) < 1;
+  for (const char* name : {"sphere", "torus", "tangle"}) {
+    if (small && std::string(name) != "sphere") continue;
+    const Outcome o = run(name, small ? 0.1 : 0.05, "odt,perturb,exude");
+    check_safe(o);
+    if (small) continue;
+    CHECK(o.after.min_dihedral_deg >= 15.0);
+    CHECK(o.after.max_dihedral_deg <= 165.0);
+  }
 }

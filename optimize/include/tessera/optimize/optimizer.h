@@ -35,6 +35,11 @@ struct OptimizeOptions {
   PerturbOptions perturb;
   ExudeOptions exude;
   double max_seconds = 0;  ///< whole sequence; 0: no limit (each pass also has its own)
+  /// The facet-angle criterion of the refinement: surface moves keep every changed triangle's
+  /// smallest angle at least min(its angle before, this).
+  double facet_angle_deg = 30;
+  /// Let the restricted surface be re-triangulated locally (relocation.h).
+  bool allow_surface_flips = true;
 };
 
 /// What optimize_mesh() did.

@@ -7,8 +7,15 @@
 /// A change is kept only when
 /// - the restricted Delaunay surface is unchanged: the same triangles with the same label pairs
 ///   (MeshComplex::surface_changed()), so the boundary keeps its topology and the labelled
-///   region is bounded by the same triangles (Alliez, Cohen-Steiner, Yvinec, Desbrun 2005 keep
-///   the boundary by projection; we additionally refuse any change of its combinatorics);
+///   region is bounded by the same triangles; or, when `allow_surface_flips` is set (the
+///   default), it changed only by a local re-triangulation that keeps it a closed 2-manifold of
+///   the same topology and no worse: as many triangles as before (with the same vertices, a
+///   closed manifold's Euler characteristic is V - F/2), every vertex whose facets changed still
+///   has a disk of restricted facets, every new triangle has its three vertices on the surface
+///   and a label pair that was there before (Alliez, Cohen-Steiner, Yvinec, Desbrun 2005 let
+///   the restricted surface follow the moves the same way);
+/// - the smallest angle of the changed surface triangles is at least min(their smallest angle
+///   before, min_facet_angle_deg), so a surface that met the facet-angle criterion still does;
 /// - no vertex is lost (a move onto another vertex) or hidden (a weight change);
 /// - the quality rule of the caller holds on the cells the change created, compared with the
 ///   cells it destroyed (only cells with a label != 0 count): `not_below` keeps the smallest
@@ -100,8 +107,15 @@ class Relocator {
                   double* new_min = nullptr);
 
   ChangeCounters counters;
+  /// Accept local re-triangulations of the surface (see the file comment); false: the surface
+  /// must stay combinatorially identical.
+  bool allow_surface_flips = true;
+  /// The facet-angle criterion the surface was refined with (see the file comment).
+  double min_facet_angle_deg = 30;
 
  private:
+  // The surface rule of the file comment for the last operation, v having been at v_pos.
+  bool surface_ok(Index v, const Point3& v_pos) const;
   // Minimum over the labelled destroyed cells of the last operation, with v at `v_pos`.
   double destroyed_min(Index v, const Point3& v_pos) const;
   // Minimum over the labelled created cells of the last operation.
