@@ -3,6 +3,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <vector>
 
 #include "tessera/common/error.h"
 #include "tessera/optimize/slivers.h"
@@ -23,6 +24,11 @@ PassReport exude(Relocator& r, const ExudeOptions& opt) {
   r.counters = {};
   const auto& dt = r.triangulation();
   const auto& rc = r.restricted();
+  // N(v), the distance to the nearest other vertex, once: points do not move here, and with the
+  // weights still 0 the triangulation is Delaunay, where the nearest neighbour is adjacent.
+  std::vector<double> nearest(dt.vertex_capacity(), 0.0);
+  for (Index v = 0; v < dt.vertex_capacity(); ++v)
+    if (dt.is_vertex(v)) nearest[v] = r.shortest_edge(v);
   bool out_of_time = false;
   for (int round = 0; round < opt.max_rounds && !out_of_time; ++round) {
     const std::vector<Sliver> slivers = collect_slivers(r, opt.bound_deg);
@@ -45,7 +51,7 @@ PassReport exude(Relocator& r, const ExudeOptions& opt) {
       for (int k = 0; k < 4 && !done; ++k) {
         const Index v = verts[k];
         if (rc.vertex_kind(v) == refine::VertexKind::Far) continue;
-        const double n = r.shortest_edge(v);
+        const double n = v < nearest.size() ? nearest[v] : 0.0;
         if (!(n > 0) || !std::isfinite(n)) continue;
         const double wmax = opt.alpha * opt.alpha * n * n;
         const double w0 = dt.weight(v);

@@ -5,11 +5,13 @@
 /// 2000). Points do not move: the weights of the vertices of slivers change so that the
 /// regular triangulation flips the slivers away. The slivers (smallest dihedral angle below
 /// `bound_deg`) are visited worst first; for each vertex v of a sliver, `steps` weights in
-/// (0, (alpha N(v))^2] are tried (N(v) the length of v's shortest edge, alpha < 1/2 as in the
-/// paper, so that no vertex becomes hidden — checked anyway), and the weight that maximises the
+/// (0, (alpha N(v))^2] are tried (N(v) the distance from v to its nearest other vertex, taken
+/// before any weight changes, alpha < 1/2 as in the paper, so that no vertex becomes hidden —
+/// checked anyway), and the weight that maximises the
 /// smallest dihedral angle of the changed cells is kept when it strictly improves on the cells it
 /// replaces and the restricted surface is unchanged. Needs a regular MeshComplex
-/// (Triangulation3::Kind::regular); weights start at 0.
+/// (Triangulation3::Kind::regular); weights should start at 0 (N(v) is read from the
+/// triangulation's edges, which are the nearest-neighbour edges only then).
 
 #include "tessera/optimize/relocation.h"
 

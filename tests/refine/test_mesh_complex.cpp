@@ -1,0 +1,79 @@
+// SPDX-License-Identifier: MIT
+// MeshComplex (refine/mesh_complex.h): the complex follows insert, move and set_weight, the
+// released/created facet multisets describe the surface change, and undoing restores.
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <set>
+#include <string>
+
+#include "tessera/oracles/implicit_oracle.h"
+#include "tessera/refine/mesh_complex.h"
+#include "tessera/refine/mesher.h"
+
+using namespace tessera;
+
+namespace {
+refine::MeshOptions coarse() {
+  refine::MeshOptions o;
+  o.facet.size = 0.2;
+  o.facet.distance = 0.02;
+  o.cell.size = 0.2;
+  return o;
+}
+std::multiset<std::array<Index, 3>> facets(const refine::MeshComplex& mc) {
+  std::multiset<std::array<Index, 3>> out;
+  for (std::size_t id = 0; id < mc.complex().facet_capacity(); ++id)
+    if (mc.complex().facet(Index(id)).alive) out.insert(mc.key(Index(id)).v);
+  return out;
+}
+}  // namespace
+
+TEST_CASE("mesh_complex: refining into a complex gives the same mesh as mesh_domain") {
+  const auto oracle = oracles::ImplicitOracle::from_catalog("torus");
+  const auto a = refine::mesh_domain(oracle, coarse());
+  refine::MeshComplex mc(oracle);
+  const auto b = refine::mesh_domain(mc, coarse());
+  CHECK(a.volume.tets.size() == b.volume.tets.size());
+  CHECK(a.surface.triangles.size() == b.surface.triangles.size());
+  CHECK(mc.far_vertices() == 8);
+  CHECK_THROWS(refine::mesh_domain(mc, coarse()));  // not empty any more
+}
+
+TEST_CASE("mesh_complex: moves report the surface change and moving back restores it") {
+  const auto oracle = oracles::ImplicitOracle::from_catalog("sphere");
+  refine::MeshComplex mc(oracle, delaunay::Triangulation3::Kind::regular);
+  refine::mesh_domain(mc, coarse());
+  const auto& dt = mc.triangulation();
+  const auto f0 = facets(mc);
+  std::size_t changed = 0, moves = 0;
+  for (Index v = 0; v < dt.vertex_capacity() && moves < 40; ++v) {
+    if (!dt.is_vertex(v) || mc.complex().vertex_kind(v) != refine::VertexKind::Surface) continue;
+    const Point3 p = dt.point(v);
+    ++moves;
+    REQUIRE(mc.move(v, 0.8 * p) == v);  // well inside: its facets must change
+    // before + created == after + released, as multisets (a move in several steps releases
+    // and creates the facets of its intermediate cells too).
+    std::multiset<std::array<Index, 3>> lhs = f0, rhs = facets(mc);
+    for (const auto& k : mc.created_facets()) lhs.insert(k.v);
+    for (const auto& k : mc.released_facets()) rhs.insert(k.v);
+    CHECK(lhs == rhs);
+    CHECK(mc.surface_changed());
+    changed += mc.surface_changed();
+    CHECK(mc.destroyed_cells().size() == mc.destroyed_labels().size());
+    CHECK(mc.destroyed_cells().size() == mc.destroyed_vertices().size());
+    for (Index c : mc.created_cells()) CHECK(dt.is_cell_alive(c));
+    mc.move(v, p);
+    CHECK(facets(mc) == f0);
+  }
+  CHECK(moves == 40);
+  CHECK(changed == 40);
+  // Weights: a small weight on a vertex and back.
+  const Index v = mc.far_vertices() + 3;
+  mc.set_weight(v, 1e-4);
+  mc.set_weight(v, 0);
+  CHECK(facets(mc) == f0);
+  CHECK(dt.validate());
+  std::string msg;
+  CHECK_MESSAGE(mc.complex().validate(msg), msg);
+}
