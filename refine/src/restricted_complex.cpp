@@ -13,40 +13,29 @@ namespace tessera::refine {
 
 // ---- constructions ------------------------------------------------------------------------------
 
+// The kernel's robust constructions (correctly rounded on ill-conditioned input, ~45 ns on
+// the double stage): a plain Cramer formula loses every digit on nearly flat cells, which are
+// common on planar boundaries (coplanar surface samples near an edge of a polyhedron), and a
+// wrong circumcenter gives a wrong label and a dual segment that misses the surface (found on an
+// axis-aligned cube: missed crossings, then runaway manifold refinement).
 Point3 tetrahedron_circumcenter(const Point3& a, const Point3& b, const Point3& c, const Point3& d) {
-  // Solve 2 (x - a) . (q - a) = |q - a|^2 for q in {b, c, d}, translated to a (Shewchuk's form).
-  const Point3 ba = b - a, ca = c - a, da = d - a;
-  const double lb = squared_norm(ba), lc = squared_norm(ca), ld = squared_norm(da);
-  const Point3 cxd = cross(ca, da), dxb = cross(da, ba), bxc = cross(ba, ca);
-  const double det = dot(ba, cxd);
-  const double s = 0.5 / det;
-  const Point3 center = a + s * (lb * cxd + lc * dxb + ld * bxc);
-  if (is_finite(center)) return center;
-  // A cell so thin that det rounded to 0 (seen on planar input: the faces of a polyhedral
-  // surface): the kernel's construction falls back to exact arithmetic and is finite unless the
-  // true center is out of the double range.
   try {
     return kernel::circumcenter(a, b, c, d);
   } catch (const InvalidInput&) {
-    return center;
+    // Exactly flat (possible under symbolic perturbation: four coplanar cocircular vertices) or
+    // out of the double range: no center.
+    const double inf = std::numeric_limits<double>::infinity();
+    return {inf, inf, inf};
   }
 }
 
 Point3 tetrahedron_orthocenter(const WeightedPoint3& a, const WeightedPoint3& b,
                                const WeightedPoint3& c, const WeightedPoint3& d) {
-  // Equal power distance: 2 (x - a) . (q - a) = |q - a|^2 - w_q + w_a for q in {b, c, d}.
-  const Point3 ba = b.p - a.p, ca = c.p - a.p, da = d.p - a.p;
-  const double lb = squared_norm(ba) - b.w + a.w, lc = squared_norm(ca) - c.w + a.w,
-               ld = squared_norm(da) - d.w + a.w;
-  const Point3 cxd = cross(ca, da), dxb = cross(da, ba), bxc = cross(ba, ca);
-  const double det = dot(ba, cxd);
-  const double s = 0.5 / det;
-  const Point3 center = a.p + s * (lb * cxd + lc * dxb + ld * bxc);
-  if (is_finite(center)) return center;
   try {
     return kernel::orthocenter(a, b, c, d);
   } catch (const InvalidInput&) {
-    return center;
+    const double inf = std::numeric_limits<double>::infinity();
+    return {inf, inf, inf};
   }
 }
 
@@ -121,8 +110,7 @@ void RestrictedComplex::evaluate_cell(Index c) {
   }
   const Index v0 = dt_.vertex(c, 0), v1 = dt_.vertex(c, 1), v2 = dt_.vertex(c, 2), v3 = dt_.vertex(c, 3);
   const Point3& p0 = dt_.point(v0);
-  // Plain double: labels and conflict tests tolerate its error; the surface ball centres do not
-  // depend on it beyond the choice of the segment (see evaluate_facet).
+  // Robust construction (see tetrahedron_circumcenter): a wrong center means a wrong label.
   Ball& b = ball_[c];
   b.center = cell_center(c);
   b.r2 = squared_distance(b.center, p0) - dt_.weight(v0);

@@ -19,13 +19,13 @@
 ///   boundary of the labelled tet complex and the surface facets agree exactly. The segment given
 ///   to the oracle starts at the circumcenter of larger label and is projected onto the facet's
 ///   Voronoi line (robust triangle circumcenter of kernel/constructions.h and facet normal), so
-///   c_f is equidistant from the facet's vertices even when a cell circumcenter, computed in
-///   plain double, is ill-conditioned.
+///   c_f is equidistant from the facet's vertices up to the construction's few ulps.
 /// - Over a regular triangulation (sliver exudation gives vertices weights) "circumcenter" reads
 ///   "orthocenter" everywhere: labels at the dual power-diagram vertices, dual edges on the
 ///   facet's power line, radii as power radii (|c - p|^2 - w_p).
-/// - Cell circumcenters are plain double (Cramer): they only decide labels and approximate
-///   conflict tests; every combinatorial decision of the triangulation stays exact.
+/// - Cell circumcenters come from the kernel's robust construction (a few ulps, correctly rounded
+///   when ill-conditioned): they decide labels and approximate conflict tests; every
+///   combinatorial decision of the triangulation stays exact.
 /// - Far vertices: the refiner first inserts a few bounding points far from the domain (at more
 ///   than 3 bounding radii from its centre). No point of the domain can then lie in the Voronoi
 ///   cell of a far vertex (a surface sample is always nearer), so facets and cells with a far
@@ -163,12 +163,12 @@ class RestrictedComplex {
   bool weighted_ = false;  // a regular triangulation: orthocenters instead of circumcenters
 };
 
-/// Circumcenter of the tetrahedron a, b, c, d in double precision (Cramer's rule on the
-/// translated 3x3 system); the result is not finite for a flat tetrahedron.
+/// Circumcenter of the tetrahedron a, b, c, d: kernel::circumcenter (correctly rounded when
+/// ill-conditioned); not finite (infinities) for an exactly flat tetrahedron.
 Point3 tetrahedron_circumcenter(const Point3& a, const Point3& b, const Point3& c, const Point3& d);
 
 /// Orthocenter (weighted circumcenter: equal power distance to the four weighted points) of a
-/// weighted tetrahedron in double precision, with the kernel's exact fallback when not finite.
+/// weighted tetrahedron: kernel::orthocenter; infinities for an exactly flat tetrahedron.
 Point3 tetrahedron_orthocenter(const WeightedPoint3& a, const WeightedPoint3& b,
                                const WeightedPoint3& c, const WeightedPoint3& d);
 
