@@ -5,8 +5,26 @@
 // distance s/10) and Manifold_tag vs refine::mesh_domain(surface_only). With --volume: CGAL
 // make_mesh_3 without optimizers (facet angle 30, size s, distance s/10, radius-edge 2, cell size
 // s) vs refine::mesh_domain. Reports CPU time, vertices, topology and min angle; medians of --runs.
+// Labeled image rows (volume only): a synthetic 100^3 image with three nested labels (a ball of
+// label 1 holding two disjoint balls of labels 2 and 3, spacing 1), CGAL
+// Labeled_mesh_domain_3::create_labeled_image_mesh_domain on a CGAL::Image_3 built from the same
+// voxels in memory vs LabelImageOracle, criteria as above with s in voxels (--image-sizes).
+// CGAL's labeled-image function interpolates labels trilinearly; rows "image100" use our default
+// nearest-voxel function (the staircase of voxel faces: with a facet distance below the voxel
+// size the steps get refined), rows "image100-tri" our LabelInterpolation::Trilinear, the same
+// function as CGAL's.
+// Polyhedral rows: the shared triangle surfaces (../shared/data/meshes next to the source tree,
+// or --data-dir), CGAL Polyhedral_mesh_domain_3 over a Surface_mesh + make_mesh_3 vs
+// SurfaceOracle + mesh_domain, s = --mesh-sizes times the bounding-box diagonal. Without
+// --volume these rows compare surfaces: CGAL's make_mesh_3 with facet criteria only (no cell
+// criterion, so cells are never refined; CGAL 5.5's make_surface_mesh has no polyhedral
+// oracle) vs surface_only.
 // Flags: --volume, --runs N (default 3), --sizes a,b (default 0.05,0.02),
-// --surfaces a,b (default sphere,torus,tangle,genus2), --json FILE.
+// --surfaces a,b (default sphere,torus,tangle,genus2), --cases implicit,image,polyhedra (default
+// all; image rows need --volume), --image-sizes a,b (voxels, default 4,2), --meshes a,b (default
+// spot,rocker-arm,fandisk), --mesh-sizes a,b (fractions of the diagonal, default 0.02,0.01),
+// --data-dir DIR, --json FILE. `--optimize` anywhere hands the whole command line to
+// bench_mesh_optimize (the optimizers' benchmark, in its own file).
 #include <CGAL/Complex_2_in_triangulation_3.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Implicit_surface_3.h>
@@ -14,13 +32,20 @@
 #include <CGAL/Mesh_complex_3_in_triangulation_3.h>
 #include <CGAL/Mesh_criteria_3.h>
 #include <CGAL/Mesh_triangulation_3.h>
+#include <CGAL/Image_3.h>
+#include <CGAL/Polyhedral_mesh_domain_3.h>
+#include <CGAL/Surface_mesh.h>
 #include <CGAL/Surface_mesh_default_triangulation_3.h>
 #include <CGAL/make_mesh_3.h>
 #include <CGAL/make_surface_mesh.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstring>
 #include <ctime>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -30,6 +55,9 @@
 
 #include "tessera/oracles/implicit_catalog.h"
 #include "tessera/oracles/implicit_oracle.h"
+#include "tessera/oracles/label_image_oracle.h"
+#include "tessera/oracles/surface_oracle.h"
+#include "tessera/io/surface.h"
 #include "tessera/refine/mesher.h"
 
 namespace {
@@ -47,7 +75,49 @@ struct Run {
   std::size_t vertices = 0;
   tessera::refine::SurfaceStats stats;
   std::size_t cells = 0;
+  double setup_seconds = 0;  ///< ours: oracle construction (validation, indexing), part of `seconds`
+  double min_dihedral_deg = 180, max_dihedral_deg = 0;  ///< over the output cells (volume runs)
 };
+
+// The six dihedral angles of tetrahedron abcd, folded into [min, max] (degrees); the same code
+// measures both meshers' cells.
+void dihedrals(const tessera::Point3& a, const tessera::Point3& b, const tessera::Point3& c,
+               const tessera::Point3& d, double& mn, double& mx) {
+  const tessera::Point3 p[4] = {a, b, c, d};
+  // Edge (i, j) is opposite edge (k, l): the angle between the faces ijk and ijl.
+  static const int e[6][4] = {{0, 1, 2, 3}, {0, 2, 1, 3}, {0, 3, 1, 2}, {1, 2, 0, 3}, {1, 3, 0, 2}, {2, 3, 0, 1}};
+  for (const auto& q : e) {
+    const tessera::Point3 u = p[q[1]] - p[q[0]];
+    const tessera::Point3 n1 = cross(u, p[q[2]] - p[q[0]]), n2 = cross(u, p[q[3]] - p[q[0]]);
+    const double den = norm(n1) * norm(n2);
+    if (!(den > 0)) {
+      mn = 0;
+      mx = 180;
+      continue;
+    }
+    const double ang = std::acos(std::clamp(dot(n1, n2) / den, -1.0, 1.0)) * 180.0 / M_PI;
+    mn = std::min(mn, ang);
+    mx = std::max(mx, ang);
+  }
+}
+
+template <class C3t3>
+void cgal_dihedrals(const C3t3& c3t3, Run& r) {
+  for (auto it = c3t3.cells_in_complex_begin(); it != c3t3.cells_in_complex_end(); ++it) {
+    tessera::Point3 q[4];
+    for (int k = 0; k < 4; ++k) {
+      const auto& pt = it->vertex(k)->point();
+      q[k] = {CGAL::to_double(pt.x()), CGAL::to_double(pt.y()), CGAL::to_double(pt.z())};
+    }
+    dihedrals(q[0], q[1], q[2], q[3], r.min_dihedral_deg, r.max_dihedral_deg);
+  }
+}
+
+void our_dihedrals(const tessera::TetMesh& m, Run& r) {
+  for (const auto& t : m.tets)
+    dihedrals(m.vertices[t[0]], m.vertices[t[1]], m.vertices[t[2]], m.vertices[t[3]], r.min_dihedral_deg,
+              r.max_dihedral_deg);
+}
 
 std::vector<std::string> split(const std::string& s) {
   std::vector<std::string> out;
@@ -132,16 +202,104 @@ Run cgal_volume(const tessera::oracles::CatalogSurface& cs, double size) {
   r.stats = tessera::refine::surface_topology(s);
   r.vertices = c3t3.triangulation().number_of_vertices();
   r.cells = c3t3.number_of_cells_in_complex();
+  cgal_dihedrals(c3t3, r);
+  return r;
+}
+
+// ---- labeled image (synthetic, three labels) -------------------------------------------------
+
+// A ball of label 1 (radius 45) holding a ball of label 2 (radius 18, centre +15 in x) and a
+// ball of label 3 (radius 12, centre (-20, 5, 0)); voxel centres at integer coordinates 0..n-1
+// (radii scale with n / 100). Nested, so no curve where three labels meet.
+tessera::LabelImage three_label_image(std::size_t n) {
+  tessera::LabelImage im;
+  im.dims = {n, n, n};
+  im.spacing = {1, 1, 1};
+  im.origin = {0, 0, 0};
+  im.labels.resize(n * n * n);
+  const double c = 0.5 * double(n - 1), f = double(n) / 100.0;
+  auto sq = [](double v) { return v * v; };
+  for (std::size_t k = 0; k < n; ++k)
+    for (std::size_t j = 0; j < n; ++j)
+      for (std::size_t i = 0; i < n; ++i) {
+        const double x = double(i) - c, y = double(j) - c, z = double(k) - c;
+        int v = 0;
+        if (sq(x - 15 * f) + y * y + z * z < sq(18 * f)) v = 2;
+        else if (sq(x + 20 * f) + sq(y - 5 * f) + z * z < sq(12 * f)) v = 3;
+        else if (x * x + y * y + z * z < sq(45 * f)) v = 1;
+        im.labels[im.index(i, j, k)] = static_cast<std::remove_reference_t<decltype(im.labels[0])>>(v);
+      }
+  return im;
+}
+
+Run cgal_image(const tessera::LabelImage& li, double size) {
+  namespace params = CGAL::parameters;
+  Run r;
+  const double t0 = cpu_seconds();
+  _image* raw = ::_createImage(li.dims[0], li.dims[1], li.dims[2], 1, li.spacing[0], li.spacing[1],
+                               li.spacing[2], 1, WK_FIXED, SGN_UNSIGNED);
+  if (!raw) throw std::runtime_error("CGAL _createImage failed");
+  auto* data = static_cast<unsigned char*>(raw->data);
+  for (std::size_t v = 0; v < li.labels.size(); ++v) data[v] = static_cast<unsigned char>(li.labels[v]);
+  raw->tx = float(li.origin[0]);
+  raw->ty = float(li.origin[1]);
+  raw->tz = float(li.origin[2]);
+  CGAL::Image_3 image(raw);
+  MDomain domain = MDomain::create_labeled_image_mesh_domain(image, params::relative_error_bound = 1e-6);
+  MCriteria criteria(params::facet_angle = 30, params::facet_size = size,
+                     params::facet_distance = size / 10, params::cell_radius_edge_ratio = 2,
+                     params::cell_size = size);
+  MC3t3 c3t3 = CGAL::make_mesh_3<MC3t3>(domain, criteria, params::no_perturb(), params::no_exude());
+  r.seconds = cpu_seconds() - t0;
+  std::vector<MTr::Facet> facets(c3t3.facets_in_complex_begin(), c3t3.facets_in_complex_end());
+  r.stats = tessera::refine::surface_topology(to_surface<MTr>(facets));
+  r.vertices = c3t3.triangulation().number_of_vertices();
+  r.cells = c3t3.number_of_cells_in_complex();
+  cgal_dihedrals(c3t3, r);
+  return r;
+}
+
+// ---- polyhedral surfaces ----------------------------------------------------------------------
+
+using SMesh = CGAL::Surface_mesh<K::Point_3>;
+using PDomain = CGAL::Polyhedral_mesh_domain_3<SMesh, K>;
+using PTr = CGAL::Mesh_triangulation_3<PDomain, CGAL::Default, CGAL::Sequential_tag>::type;
+using PC3t3 = CGAL::Mesh_complex_3_in_triangulation_3<PTr>;
+using PCriteria = CGAL::Mesh_criteria_3<PTr>;
+
+Run cgal_polyhedron(const tessera::TriangleSurface& ts, double size, bool volume) {
+  namespace params = CGAL::parameters;
+  Run r;
+  const double t0 = cpu_seconds();
+  SMesh sm;
+  std::vector<SMesh::Vertex_index> vi;
+  vi.reserve(ts.vertices.size());
+  for (const auto& p : ts.vertices) vi.push_back(sm.add_vertex(K::Point_3(p.x, p.y, p.z)));
+  for (const auto& t : ts.triangles) sm.add_face(vi[t[0]], vi[t[1]], vi[t[2]]);
+  PDomain domain(sm);
+  PC3t3 c3t3;
+  if (volume) {
+    PCriteria criteria(params::facet_angle = 30, params::facet_size = size,
+                       params::facet_distance = size / 10, params::cell_radius_edge_ratio = 2,
+                       params::cell_size = size);
+    c3t3 = CGAL::make_mesh_3<PC3t3>(domain, criteria, params::no_perturb(), params::no_exude());
+  } else {  // facet criteria only: cells are never refined
+    PCriteria criteria(params::facet_angle = 30, params::facet_size = size,
+                       params::facet_distance = size / 10);
+    c3t3 = CGAL::make_mesh_3<PC3t3>(domain, criteria, params::no_perturb(), params::no_exude());
+  }
+  r.seconds = cpu_seconds() - t0;
+  std::vector<PTr::Facet> facets(c3t3.facets_in_complex_begin(), c3t3.facets_in_complex_end());
+  r.stats = tessera::refine::surface_topology(to_surface<PTr>(facets));
+  r.vertices = volume ? c3t3.triangulation().number_of_vertices() : r.stats.vertices;
+  r.cells = volume ? c3t3.number_of_cells_in_complex() : 0;
+  if (volume) cgal_dihedrals(c3t3, r);
   return r;
 }
 
 // ---- tessera ------------------------------------------------------------------------------------
 
-Run ours(const tessera::oracles::CatalogSurface& cs, double size, bool volume) {
-  Run r;
-  tessera::oracles::ImplicitOptions io;
-  io.bounding_sphere = {{0, 0, 0}, cs.bounding_radius};
-  io.relative_accuracy = 1e-6;
+tessera::refine::MeshOptions our_options(double size, bool volume) {
   tessera::refine::MeshOptions opt;
   opt.facet.angle_deg = 30;
   opt.facet.size = size;
@@ -150,6 +308,48 @@ Run ours(const tessera::oracles::CatalogSurface& cs, double size, bool volume) {
   opt.cell.size = size;
   opt.surface_only = !volume;
   opt.measure = false;  // measured below, outside the timed region (as for CGAL)
+  return opt;
+}
+
+Run ours_image(const tessera::LabelImage& li, double size, bool trilinear) {
+  Run r;
+  const double t0 = cpu_seconds();
+  tessera::oracles::LabelImageOptions lo;
+  if (trilinear) lo.interpolation = tessera::oracles::LabelInterpolation::Trilinear;
+  const tessera::oracles::LabelImageOracle oracle(li, lo);  // copies the voxels, as CGAL does
+  r.setup_seconds = cpu_seconds() - t0;
+  const auto res = tessera::refine::mesh_domain(oracle, our_options(size, true));
+  r.seconds = cpu_seconds() - t0;
+  r.stats = tessera::refine::surface_topology(res.surface);
+  r.vertices = res.volume.vertices.size();
+  r.cells = res.volume.tets.size();
+  our_dihedrals(res.volume, r);
+  return r;
+}
+
+Run ours_polyhedron(const tessera::TriangleSurface& ts, double size, bool volume) {
+  Run r;
+  const double t0 = cpu_seconds();
+  // Includes the validation (closed, manifold, oriented, exact self-intersection test), which
+  // CGAL's domain does not do.
+  const tessera::oracles::SurfaceOracle oracle(ts);
+  r.setup_seconds = cpu_seconds() - t0;
+  const auto res = tessera::refine::mesh_domain(oracle, our_options(size, volume));
+  r.seconds = cpu_seconds() - t0;
+  r.stats = tessera::refine::surface_topology(res.surface);
+  r.vertices = volume ? res.volume.vertices.size() : r.stats.vertices;
+  r.cells = res.volume.tets.size();
+  our_dihedrals(res.volume, r);
+  return r;
+}
+
+
+Run ours(const tessera::oracles::CatalogSurface& cs, double size, bool volume) {
+  Run r;
+  tessera::oracles::ImplicitOptions io;
+  io.bounding_sphere = {{0, 0, 0}, cs.bounding_radius};
+  io.relative_accuracy = 1e-6;
+  const tessera::refine::MeshOptions opt = our_options(size, volume);
   const double t0 = cpu_seconds();
   // The oracle's construction (bounding-sphere check) and initial points are part of the run,
   // as CGAL's domain construction and initial points are part of its.
@@ -159,6 +359,7 @@ Run ours(const tessera::oracles::CatalogSurface& cs, double size, bool volume) {
   r.stats = tessera::refine::surface_topology(res.surface);
   r.vertices = volume ? res.volume.vertices.size() : r.stats.vertices;
   r.cells = res.volume.tets.size();
+  our_dihedrals(res.volume, r);
   return r;
 }
 
@@ -169,23 +370,81 @@ Run median(std::vector<Run> runs) {
 
 nlohmann::json to_json(const Run& r) {
   return {{"seconds", r.seconds},
+          {"setup_seconds", r.setup_seconds},
           {"vertices", r.vertices},
           {"cells", r.cells},
           {"surface_facets", r.stats.facets},
           {"components", r.stats.components},
           {"euler_characteristic", r.stats.euler_characteristic},
           {"manifold", r.stats.manifold},
-          {"min_facet_angle_deg", r.stats.min_facet_angle_deg}};
+          {"min_facet_angle_deg", r.stats.min_facet_angle_deg},
+          {"min_dihedral_deg", r.min_dihedral_deg},
+          {"max_dihedral_deg", r.max_dihedral_deg}};
 }
 
 }  // namespace
 
+// The optimizers' benchmark (another file); weak so that this file links without it.
+int bench_mesh_optimize(int argc, char** argv) __attribute__((weak));
+
+namespace {
+// One table row and one JSON case: runs both `runs` times, prints medians and ratios.
+template <class Ours, class Cgal>
+void row(const std::string& kind, const std::string& name, double size, int runs, Ours ours_fn, Cgal cgal_fn,
+         nlohmann::json& cases) {
+  std::vector<Run> a, b;
+  for (int k = 0; k < runs; ++k) {
+    a.push_back(ours_fn());
+    b.push_back(cgal_fn());
+  }
+  const Run us = median(a), them = median(b);
+  const double tr = us.seconds / them.seconds, vr = double(us.vertices) / double(them.vertices);
+  std::printf("%-12s %7.4g | %8.3f %8.3f %6.2f | %8zu %8zu %6.2f | %9zu %9zu | %2d/%-6ld %2d/%-6ld | %7.2f %7.2f | %6.2f %6.2f\n",
+              name.c_str(), size, us.seconds, them.seconds, tr, us.vertices, them.vertices, vr, us.cells,
+              them.cells, us.stats.components, us.stats.euler_characteristic, them.stats.components,
+              them.stats.euler_characteristic, us.stats.min_facet_angle_deg, them.stats.min_facet_angle_deg,
+              us.cells ? us.min_dihedral_deg : 0.0, them.cells ? them.min_dihedral_deg : 0.0);
+  std::fflush(stdout);
+  cases.push_back({{"kind", kind},
+                   {"surface", name},
+                   {"size", size},
+                   {"tessera", to_json(us)},
+                   {"cgal", to_json(them)},
+                   {"time_ratio", tr},
+                   {"vertex_ratio", vr},
+                   {"same_topology", us.stats.components == them.stats.components &&
+                                         us.stats.euler_characteristic == them.stats.euler_characteristic},
+                   {"min_angle_not_worse", us.stats.min_facet_angle_deg >= them.stats.min_facet_angle_deg},
+                   {"min_dihedral_not_worse", us.min_dihedral_deg >= them.min_dihedral_deg}});
+}
+
+std::string default_data_dir() {
+  // The source tree's sibling ../shared/data (this file is <source>/bench/bench_mesh.cpp).
+  return (std::filesystem::path(__FILE__).parent_path().parent_path().parent_path() / "shared" / "data").string();
+}
+}  // namespace
+
 int bench_mesh(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i)
+    if (std::string(argv[i]) == "--optimize") {
+      if (!bench_mesh_optimize) {
+        std::fprintf(stderr, "tessera-bench mesh --optimize: the optimizer benchmark (bench_mesh_optimize) is not built in this version\n");
+        return 2;
+      }
+      return bench_mesh_optimize(argc, argv);
+    }
   bool volume = false;
   int runs = 3;
-  std::vector<double> sizes = {0.05, 0.02};
+  std::vector<double> sizes = {0.05, 0.02}, image_sizes = {4, 2}, mesh_sizes = {0.02, 0.01};
   std::vector<std::string> surfaces = {"sphere", "torus", "tangle", "genus2"};
-  std::string json_path;
+  std::vector<std::string> cases = {"implicit", "image", "polyhedra"};
+  std::vector<std::string> meshes = {"spot", "rocker-arm", "fandisk"};
+  std::string json_path, data_dir = default_data_dir();
+  auto numbers = [](const std::string& v) {
+    std::vector<double> out;
+    for (const auto& s : split(v)) out.push_back(std::stod(s));
+    return out;
+  };
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> std::string {
@@ -194,56 +453,73 @@ int bench_mesh(int argc, char** argv) {
     };
     if (a == "--volume") volume = true;
     else if (a == "--runs") runs = std::max(1, std::stoi(next()));
-    else if (a == "--sizes") {
-      sizes.clear();
-      for (const auto& s : split(next())) sizes.push_back(std::stod(s));
-    } else if (a == "--surfaces") surfaces = split(next());
+    else if (a == "--sizes") sizes = numbers(next());
+    else if (a == "--surfaces") surfaces = split(next());
+    else if (a == "--cases") cases = split(next());
+    else if (a == "--image-sizes") image_sizes = numbers(next());
+    else if (a == "--meshes") meshes = split(next());
+    else if (a == "--mesh-sizes") mesh_sizes = numbers(next());
+    else if (a == "--data-dir") data_dir = next();
     else if (a == "--json") json_path = next();
     else if (a == "--help" || a == "-h") {
-      std::printf("tessera-bench mesh [--volume] [--runs N] [--sizes a,b] [--surfaces a,b] [--json FILE]\n");
+      std::printf("tessera-bench mesh [--volume] [--runs N] [--sizes a,b] [--surfaces a,b] [--cases implicit,image,polyhedra]\n"
+                  "                   [--image-sizes a,b] [--meshes a,b] [--mesh-sizes a,b] [--data-dir DIR] [--json FILE]\n"
+                  "tessera-bench mesh --optimize ...   (the optimizers' benchmark)\n");
       return 0;
     } else {
       std::fprintf(stderr, "tessera-bench mesh: unknown option %s\n", a.c_str());
       return 2;
     }
   }
-  std::printf("mesh (%s): median of %d runs; time ratio = tessera / CGAL (target <= 0.5)\n",
-              volume ? "volume, CGAL make_mesh_3 without optimizers" : "surface, CGAL make_surface_mesh",
+  auto wants = [&](const char* c) { return std::find(cases.begin(), cases.end(), c) != cases.end(); };
+  for (const auto& c : cases)
+    if (c != "implicit" && c != "image" && c != "polyhedra") {
+      std::fprintf(stderr, "tessera-bench mesh: unknown case '%s' (implicit, image, polyhedra)\n", c.c_str());
+      return 2;
+    }
+  std::printf("mesh (%s): median of %d runs, CPU seconds; time ratio = tessera / CGAL (target <= 0.5)\n",
+              volume ? "volume, CGAL make_mesh_3 without optimizers" : "surface, CGAL make_surface_mesh (implicit) / make_mesh_3 facets only (polyhedra)",
               runs);
-  std::printf("%-8s %5s | %8s %8s %6s | %8s %8s %6s | %9s %9s | %7s %7s\n", "surface", "size", "t_ours",
-              "t_cgal", "ratio", "V_ours", "V_cgal", "ratio", "chi ours", "chi cgal", "ang_us", "ang_cg");
+  std::printf("%-12s %7s | %8s %8s %6s | %8s %8s %6s | %9s %9s | %9s %9s | %7s %7s | %6s %6s\n", "case", "size",
+              "t_ours", "t_cgal", "ratio", "V_ours", "V_cgal", "ratio", "C_ours", "C_cgal", "chi ours", "chi cgal",
+              "ang_us", "ang_cg", "dih_us", "dih_cg");
   nlohmann::json j;
   j["benchmark"] = "mesh";
   j["mode"] = volume ? "volume" : "surface";
   j["runs"] = runs;
   j["cases"] = nlohmann::json::array();
-  for (const std::string& name : surfaces) {
-    const auto& cs = tessera::oracles::find_implicit(name);
-    for (double size : sizes) {
-      std::vector<Run> a, b;
-      for (int k = 0; k < runs; ++k) {
-        a.push_back(ours(cs, size, volume));
-        b.push_back(volume ? cgal_volume(cs, size) : cgal_surface(cs, size));
-      }
-      const Run us = median(a), them = median(b);
-      const double tr = us.seconds / them.seconds, vr = double(us.vertices) / double(them.vertices);
-      std::printf("%-8s %5.3f | %8.3f %8.3f %6.2f | %8zu %8zu %6.2f | %2d/%-6ld %2d/%-6ld | %7.2f %7.2f\n",
-                  name.c_str(), size, us.seconds, them.seconds, tr, us.vertices, them.vertices, vr,
-                  us.stats.components, us.stats.euler_characteristic, them.stats.components,
-                  them.stats.euler_characteristic, us.stats.min_facet_angle_deg,
-                  them.stats.min_facet_angle_deg);
-      std::fflush(stdout);
-      j["cases"].push_back({{"surface", name},
-                            {"size", size},
-                            {"tessera", to_json(us)},
-                            {"cgal", to_json(them)},
-                            {"time_ratio", tr},
-                            {"vertex_ratio", vr},
-                            {"same_topology", us.stats.components == them.stats.components &&
-                                                  us.stats.euler_characteristic == them.stats.euler_characteristic},
-                            {"min_angle_not_worse", us.stats.min_facet_angle_deg >= them.stats.min_facet_angle_deg}});
+  if (wants("implicit"))
+    for (const std::string& name : surfaces) {
+      const auto& cs = tessera::oracles::find_implicit(name);
+      for (double size : sizes)
+        row("implicit", name, size, runs, [&] { return ours(cs, size, volume); },
+            [&] { return volume ? cgal_volume(cs, size) : cgal_surface(cs, size); }, j["cases"]);
     }
+  if (wants("image") && volume) {
+    const tessera::LabelImage image = three_label_image(100);
+    // "image100": our nearest-voxel label function; "image100-tri": trilinear, as CGAL's.
+    for (double size : image_sizes)
+      for (bool tri : {false, true})
+        row("image", tri ? "image100-tri" : "image100", size, runs, [&] { return ours_image(image, size, tri); },
+            [&] { return cgal_image(image, size); }, j["cases"]);
   }
+  if (wants("polyhedra"))
+    for (const std::string& name : meshes) {
+      const std::string path = data_dir + "/meshes/" + name + ".obj";
+      const tessera::TriangleSurface ts = tessera::io::read_surface(path);
+      tessera::oracles::Box3 box{ts.vertices[0], ts.vertices[0]};
+      for (const auto& p : ts.vertices)
+        for (std::size_t k = 0; k < 3; ++k) {
+          box.lo[k] = std::min(box.lo[k], p[k]);
+          box.hi[k] = std::max(box.hi[k], p[k]);
+        }
+      const double diag = distance(box.lo, box.hi);
+      for (double f : mesh_sizes) {
+        const double size = f * diag;
+        row("polyhedron", name, size, runs, [&] { return ours_polyhedron(ts, size, volume); },
+            [&] { return cgal_polyhedron(ts, size, volume); }, j["cases"]);
+      }
+    }
   if (!json_path.empty()) {
     std::ofstream out(json_path);
     if (!out) throw std::runtime_error("cannot write --json file " + json_path);

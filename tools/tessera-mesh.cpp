@@ -1,10 +1,15 @@
 // SPDX-License-Identifier: MIT
 // tessera-mesh: mesh a domain (implicit surface, closed triangle surface, labeled image) by
 // Delaunay refinement. Flags and JSON keys: the design guide's stable contract.
+#include <cerrno>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <fstream>
 #include <memory>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -18,6 +23,8 @@
 #include "tessera/optimize/quality.h"
 #include "tessera/oracles/implicit_oracle.h"
 #include "tessera/oracles/label_image_oracle.h"
+#include "tessera/oracles/label_sizing.h"
+#include "tessera/oracles/nested_surface_oracle.h"
 #include "tessera/oracles/surface_oracle.h"
 #include "tessera/refine/mesher.h"
 #include "quality_json.h"
@@ -28,17 +35,21 @@ using namespace tessera;
 namespace {
 
 struct Options {
-  std::string implicit, implicit_expr, surface, image, out, stats_json, optimize;
+  std::string implicit, implicit_expr, image, out, stats_json, optimize;
+  std::vector<std::string> surfaces;     // --surface, repeatable: several give nested labels
+  std::vector<std::string> label_sizes;  // --label-cell-size L:S, repeatable
+  std::string label_size_file;           // --label-cell-size-file F, lines "L S"
+  std::string image_interpolation = "nearest";  // --image-interpolation nearest|trilinear
   double bounding_radius = 0;
   refine::MeshOptions mesh;
   bool list_implicit = false, quiet = false;
 };
 
 std::unique_ptr<oracles::Oracle> make_oracle(const Options& o) {
-  const int given = int(!o.implicit.empty()) + int(!o.implicit_expr.empty()) + int(!o.surface.empty()) +
+  const int given = int(!o.implicit.empty()) + int(!o.implicit_expr.empty()) + int(!o.surfaces.empty()) +
                     int(!o.image.empty());
   if (given != 1)
-    throw tools::UsageError("give exactly one domain: --implicit NAME, --implicit-expr EXPR, --surface FILE or --image FILE");
+    throw tools::UsageError("give exactly one domain: --implicit NAME, --implicit-expr EXPR, --surface FILE (repeatable) or --image FILE");
   if (!o.implicit.empty()) {
     oracles::ImplicitOptions io;
     if (o.bounding_radius > 0) io.bounding_sphere = {{0, 0, 0}, o.bounding_radius};
@@ -51,8 +62,78 @@ std::unique_ptr<oracles::Oracle> make_oracle(const Options& o) {
     io.bounding_sphere = {{0, 0, 0}, o.bounding_radius};
     return std::make_unique<oracles::ImplicitOracle>(oracles::ImplicitOracle::from_expression(o.implicit_expr, io));
   }
-  if (!o.surface.empty()) return std::make_unique<oracles::SurfaceOracle>(io::read_surface(o.surface));
-  return std::make_unique<oracles::LabelImageOracle>(io::read_image(o.image));
+  if (o.surfaces.size() == 1) return std::make_unique<oracles::SurfaceOracle>(io::read_surface(o.surfaces[0]));
+  if (!o.surfaces.empty()) {  // several closed surfaces: label 1 + index of the innermost one
+    std::vector<TriangleSurface> list;
+    oracles::NestedSurfaceOptions no;
+    for (const auto& f : o.surfaces) {
+      list.push_back(io::read_surface(f));
+      no.names.push_back("--surface " + f);
+    }
+    return std::make_unique<oracles::NestedSurfaceOracle>(std::move(list), no);
+  }
+  oracles::LabelImageOptions lo;
+  if (o.image_interpolation == "trilinear") lo.interpolation = oracles::LabelInterpolation::Trilinear;
+  else if (o.image_interpolation != "nearest")
+    throw tools::UsageError("--image-interpolation " + o.image_interpolation + ": expected nearest or trilinear");
+  return std::make_unique<oracles::LabelImageOracle>(io::read_image(o.image), lo);
+}
+
+// One "L:S" (flag) or "L S" (file line) entry: an integer label >= 1 and a size > 0.
+bool parse_label_size(const std::string& text, char sep, int& label, double& size) {
+  const auto pos = sep == ':' ? text.find(':') : text.find_first_of(" \t");
+  if (pos == std::string::npos) return false;
+  const std::string l = text.substr(0, pos);
+  std::string s = text.substr(pos + 1);
+  if (sep != ':') {
+    const auto b = s.find_first_not_of(" \t"), e = s.find_last_not_of(" \t\r");
+    if (b == std::string::npos) return false;
+    s = s.substr(b, e - b + 1);
+  }
+  if (l.empty() || s.empty()) return false;
+  char* end = nullptr;
+  errno = 0;
+  const long lv = std::strtol(l.c_str(), &end, 10);
+  if (*end != '\0' || errno != 0 || lv < 1 || lv > 46340) return false;
+  const double sv = std::strtod(s.c_str(), &end);
+  if (*end != '\0' || !std::isfinite(sv) || !(sv > 0)) return false;
+  label = int(lv);
+  size = sv;
+  return true;
+}
+
+oracles::LabelSizes label_sizes(const Options& o) {
+  oracles::LabelSizes out;
+  auto add = [&](int l, double s, const std::string& where) {
+    if (!out.emplace(l, s).second)
+      throw tools::UsageError(where + ": label " + std::to_string(l) + " is given a cell size twice");
+  };
+  for (const auto& t : o.label_sizes) {
+    int l;
+    double s;
+    if (!parse_label_size(t, ':', l, s))
+      throw tools::UsageError("--label-cell-size '" + t + "': expected L:S with an integer label L >= 1 and a size S > 0");
+    add(l, s, "--label-cell-size " + t);
+  }
+  if (!o.label_size_file.empty()) {
+    std::ifstream in(o.label_size_file);
+    if (!in) throw tools::UsageError("--label-cell-size-file " + o.label_size_file + ": cannot open");
+    std::string line;
+    for (int n = 1; std::getline(in, line); ++n) {
+      const auto hash = line.find('#');
+      if (hash != std::string::npos) line.resize(hash);
+      const auto b = line.find_first_not_of(" \t\r");
+      if (b == std::string::npos) continue;  // blank or comment
+      line = line.substr(b, line.find_last_not_of(" \t\r") - b + 1);
+      int l;
+      double s;
+      const std::string where = o.label_size_file + ":" + std::to_string(n);
+      if (!parse_label_size(line, ' ', l, s))
+        throw tools::UsageError(where + ": expected 'L S' with an integer label L >= 1 and a size S > 0, got '" + line + "'");
+      add(l, s, where);
+    }
+  }
+  return out;
 }
 
 int run(Options& o) {
@@ -71,7 +152,10 @@ int run(Options& o) {
                               (o.mesh.surface_only ? ".mesh .vtu .msh .off .obj .ply .stl" : ".mesh .vtu .msh") + ")");
   }
   Timer total;
+  const oracles::LabelSizes sizes = label_sizes(o);  // parse before the (possibly slow) oracle
   const auto oracle = make_oracle(o);
+  // Per-label cell size: the field gives sizes[label at the circumcenter], --cell-size elsewhere.
+  if (!sizes.empty()) o.mesh.cell.size_field = oracles::label_sizing_field(*oracle, sizes, o.mesh.cell.size);
   // Without a size or distance bound the angle and manifold criteria alone can stop on a mesh of
   // the wrong topology (the tangle came out as 3 spheres); never hand that to a user silently.
   if (o.mesh.facet.size == 0 && o.mesh.facet.distance == 0 && !o.mesh.facet.size_field) {
@@ -165,14 +249,22 @@ int main(int argc, char** argv) {
   app.add_option("--implicit", o.implicit, "built-in implicit surface (see --list-implicit)");
   app.add_option("--implicit-expr", o.implicit_expr, "implicit function f(x,y,z), negative inside");
   app.add_option("--bounding-radius", o.bounding_radius, "radius of an origin-centred ball enclosing the surface");
-  app.add_option("--surface", o.surface, "closed triangle surface (.off .obj .stl .ply)");
+  app.add_option("--surface", o.surfaces,
+                 "closed triangle surface (.off .obj .stl .ply); repeat for several disjoint or nested surfaces "
+                 "(label 1 + index of the innermost surface enclosing a point)")
+      ->allow_extra_args(false);
   app.add_option("--image", o.image, "labeled image (.nrrd .inr), label 0 outside");
+  app.add_option("--image-interpolation", o.image_interpolation,
+                 "label function of --image: nearest (voxel faces, default) or trilinear (CGAL's)");
   app.add_flag("--list-implicit", o.list_implicit, "list the built-in implicit surfaces");
   app.add_option("--facet-angle", fc.angle_deg, "lower bound on facet angles, degrees (default 30)");
   app.add_option("--facet-size", fc.size, "upper bound on surface Delaunay ball radii");
   app.add_option("--facet-distance", fc.distance, "upper bound on facet circumcenter to surface distance");
   app.add_option("--cell-radius-edge-ratio", cc.radius_edge_ratio, "upper bound on cell radius-edge ratio (default 2)");
   app.add_option("--cell-size", cc.size, "upper bound on cell circumradii");
+  app.add_option("--label-cell-size", o.label_sizes, "cell size S for subdomain label L (L:S, repeatable; "
+                 "other labels use --cell-size)")->allow_extra_args(false);
+  app.add_option("--label-cell-size-file", o.label_size_file, "per-label cell sizes: lines 'L S' (# comments)");
   app.add_flag("--surface-only", o.mesh.surface_only, "mesh the surface only");
   app.add_option("--optimize", o.optimize, "optimizers, comma-separated: odt,lloyd,perturb,exude");
   app.add_option("--seed", o.mesh.seed, "seed of randomized choices");

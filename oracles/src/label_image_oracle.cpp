@@ -60,6 +60,48 @@ LabelImageOracle::LabelImageOracle(LabelImage image, const LabelImageOptions& op
 }
 
 int LabelImageOracle::label(const Point3& p) const {
+  return options_.interpolation == LabelInterpolation::Trilinear ? trilinear_label(p) : nearest_label(p);
+}
+
+int LabelImageOracle::trilinear_label(const Point3& p) const {
+  long i0[3];
+  double f[3];
+  for (std::size_t i = 0; i < 3; ++i) {
+    const double u = (p[i] - image_.origin[i]) / image_.spacing[i];  // voxel centres at integers
+    if (!(u > -1.0 && u < double(image_.dims[i]))) return 0;  // also rejects NaN
+    const double fl = std::floor(u);
+    i0[i] = long(fl);
+    f[i] = u - fl;
+  }
+  int labs[8];
+  double wsum[8];
+  int n = 0;
+  for (int c = 0; c < 8; ++c) {
+    double w = 1.0;
+    long idx[3];
+    bool in = true;
+    for (std::size_t i = 0; i < 3; ++i) {
+      const int bit = (c >> i) & 1;
+      idx[i] = i0[i] + bit;
+      w *= bit ? f[i] : 1.0 - f[i];
+      in = in && idx[i] >= 0 && idx[i] < long(image_.dims[i]);
+    }
+    const int l = in ? int(image_.at(std::size_t(idx[0]), std::size_t(idx[1]), std::size_t(idx[2]))) : 0;
+    int k = 0;
+    while (k < n && labs[k] != l) ++k;
+    if (k == n) {
+      labs[n] = l;
+      wsum[n++] = 0.0;
+    }
+    wsum[k] += w;
+  }
+  int best = 0;
+  for (int k = 1; k < n; ++k)
+    if (wsum[k] > wsum[best] || (wsum[k] == wsum[best] && labs[k] < labs[best])) best = k;
+  return labs[best];
+}
+
+int LabelImageOracle::nearest_label(const Point3& p) const {
   std::size_t idx[3];
   for (std::size_t i = 0; i < 3; ++i) {
     const double u = std::floor((p[i] - image_.origin[i]) / image_.spacing[i] + 0.5);
@@ -71,13 +113,73 @@ int LabelImageOracle::label(const Point3& p) const {
 
 std::optional<Intersection> LabelImageOracle::intersect(const Point3& a, const Point3& b) const {
   Intersection r;
-  if (walk(a, b, &r, 1, false) == 0) return std::nullopt;
+  const bool tri = options_.interpolation == LabelInterpolation::Trilinear;
+  if ((tri ? sampled_walk(a, b, &r, 1, false) : walk(a, b, &r, 1, false)) == 0) return std::nullopt;
   return r;
 }
 
 std::size_t LabelImageOracle::intersect_all(const Point3& a, const Point3& b, Intersection* out,
                                             std::size_t capacity) const {
+  if (options_.interpolation == LabelInterpolation::Trilinear)
+    return sampled_walk(a, b, out, capacity, true);
   return walk(a, b, out, capacity, true);
+}
+
+std::size_t LabelImageOracle::sampled_walk(const Point3& a, const Point3& b, Intersection* out,
+                                           std::size_t capacity, bool count_all) const {
+  const Point3 d = b - a;
+  const double len = norm(d);
+  if (!(len > 0)) return 0;
+  // Outside the box every label is 0: sample only the part inside (and the end b).
+  const auto span = clip_to_box(a, b, box_, 0.0, 1.0);
+  if (!span) return 0;
+  double voxels = 0;  // length of the clipped part in voxel units (largest axis)
+  for (std::size_t i = 0; i < 3; ++i)
+    voxels = std::max(voxels, std::abs(d[i]) * (span->second - span->first) / image_.spacing[i]);
+  const long steps = std::max(1L, long(std::ceil(2.0 * voxels)));
+  const double tol = accuracy() / len;  // bisection stops at this parameter width
+  std::size_t found = 0;
+  double prev_t = 0.0;
+  int prev_l = label(a);
+  auto at = [&](double t) { return t == 1.0 ? b : a + t * d; };
+  for (long s = 0; s <= steps + 1; ++s) {
+    double t;
+    if (s == 0) t = span->first;
+    else if (s <= steps) t = span->first + (span->second - span->first) * double(s) / double(steps);
+    else t = 1.0;
+    if (t <= prev_t && s > 0) continue;
+    int l = label(at(t));
+    while (l != prev_l) {
+      // label(lo) == prev_l, label(hi) != prev_l.
+      double lo = prev_t, hi = t;
+      int lhi = l;
+      for (int it = 0; it < 80 && hi - lo > tol; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        if (!(mid > lo && mid < hi)) break;
+        const int lm = label(at(mid));
+        if (lm == prev_l) {
+          lo = mid;
+        } else {
+          hi = mid;
+          lhi = lm;
+        }
+      }
+      if (found < capacity) {
+        Intersection& r = out[found];
+        r.t = 0.5 * (lo + hi);
+        r.point = at(r.t);
+        r.patch = pair_patch_id(prev_l, lhi);
+        r.label_before = prev_l;
+        r.label_after = lhi;
+      }
+      ++found;
+      if (!count_all && found >= capacity) return found;
+      prev_t = hi;
+      prev_l = lhi;
+    }
+    prev_t = t;
+  }
+  return found;
 }
 
 std::size_t LabelImageOracle::walk(const Point3& a, const Point3& b, Intersection* out,
@@ -167,6 +269,27 @@ std::size_t LabelImageOracle::walk(const Point3& a, const Point3& b, Intersectio
   }
 }
 
+void LabelImageOracle::snap_to_boundary(std::vector<InitialPoint>& points) const {
+  // Each point is the centre of a voxel face: bisect between the two voxel centres across it
+  // (whose interpolated labels are their own voxels' labels) along the first axis where the
+  // labels there differ.
+  for (auto& ip : points) {
+    for (std::size_t ax = 0; ax < 3; ++ax) {
+      Point3 lo = ip.point, hi = ip.point;
+      lo[ax] -= 0.5 * image_.spacing[ax];
+      hi[ax] += 0.5 * image_.spacing[ax];
+      const int llo = label(lo);
+      if (llo == label(hi)) continue;
+      for (int it = 0; it < 80 && distance(lo, hi) > accuracy(); ++it) {
+        const Point3 mid = 0.5 * (lo + hi);
+        if (label(mid) == llo) lo = mid; else hi = mid;
+      }
+      ip.point = 0.5 * (lo + hi);
+      break;
+    }
+  }
+}
+
 std::vector<InitialPoint> LabelImageOracle::initial_points(std::size_t n_hint) const {
   const auto& d = image_.dims;
   const std::size_t n = image_.labels.size();
@@ -237,6 +360,7 @@ std::vector<InitialPoint> LabelImageOracle::initial_points(std::size_t n_hint) c
         dist[m] = std::min(dist[m], squared_distance(faces[m], faces[far]));
     }
   }
+  if (options_.interpolation == LabelInterpolation::Trilinear) snap_to_boundary(out);
   // Extras: farthest-point sampling over a strided sample of boundary faces (lower faces along
   // each axis between different labels, plus the image border).
   if (out.size() < n_hint) {
@@ -283,6 +407,12 @@ std::vector<InitialPoint> LabelImageOracle::initial_points(std::size_t n_hint) c
       for (const auto& o : out)
         for (std::size_t c = 0; c < cand.size(); ++c)
           dist[c] = std::min(dist[c], squared_distance(cand[c], o.point));
+      if (options_.interpolation == LabelInterpolation::Trilinear) {
+        std::vector<InitialPoint> tmp(cand.size());
+        for (std::size_t c = 0; c < cand.size(); ++c) tmp[c] = {cand[c], cand_comp[c]};
+        snap_to_boundary(tmp);
+        for (std::size_t c = 0; c < cand.size(); ++c) cand[c] = tmp[c].point;
+      }
       while (out.size() < n_hint && !cand.empty()) {
         const std::size_t far =
             std::size_t(std::max_element(dist.begin(), dist.end()) - dist.begin());

@@ -265,11 +265,30 @@ int SurfaceOracle::winding(const Point3& p) const {
     if (p[i] < box_.lo[i] || p[i] > box_.hi[i]) return 0;
   const auto& V = surface_.vertices;
   const auto& T = surface_.triangles;
+  // The ray leaves through the nearest face of the box (the axis direction towards it, tilted by
+  // a pseudo-random vector of length <= 0.5 so that it does not run along the axis-aligned
+  // features of CAD models): it meets far fewer triangles and tree nodes than a ray across the
+  // whole model. Any far point outside the box is a valid reference (winding 0 there).
+  std::size_t axis = 0;
+  int side = -1;
+  double nearest = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < 3; ++i) {
+    if (p[i] - box_.lo[i] < nearest) nearest = p[i] - box_.lo[i], axis = i, side = -1;
+    if (box_.hi[i] - p[i] < nearest) nearest = box_.hi[i] - p[i], axis = i, side = 1;
+  }
   for (std::uint64_t attempt = 0;; ++attempt) {
-    const Point3 dir = attempt == 0 && options_.first_ray_direction
-                           ? (1.0 / norm(*options_.first_ray_direction)) * *options_.first_ray_direction
-                           : ray_direction(attempt * 7919u + 17u);
-    const Point3 q = p + far_ * dir;
+    Point3 dir;
+    double len;
+    if (attempt == 0 && options_.first_ray_direction) {
+      dir = (1.0 / norm(*options_.first_ray_direction)) * *options_.first_ray_direction;
+      len = far_;
+    } else {
+      dir = 0.5 * ray_direction(attempt * 7919u + 17u);
+      dir[axis] = double(side);
+      // Beyond the face along `axis` (the axis component is exactly +-1): outside the box.
+      len = nearest + 1e-3 * far_;
+    }
+    const Point3 q = p + len * dir;
     int w = 0;
     bool degenerate = false;
     double tmax = 1.0;

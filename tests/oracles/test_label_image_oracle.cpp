@@ -246,3 +246,82 @@ TEST_CASE("label_image_oracle: intersect_all matches the label changes along a v
       }
     }
 }
+
+// ---- LabelInterpolation::Trilinear (CGAL's labellized trilinear interpolation) ----------------
+
+TEST_CASE("label_image_oracle: trilinear labels at voxel centres, between them and outside") {
+  LabelImage im;
+  im.dims = {4, 1, 1};
+  im.spacing = {1, 1, 1};
+  im.origin = {0, 0, 0};
+  im.labels = {1, 1, 2, 2};
+  LabelImageOptions o;
+  o.interpolation = LabelInterpolation::Trilinear;
+  const LabelImageOracle t(im, o);
+  for (int i = 0; i < 4; ++i) CHECK(t.label({double(i), 0, 0}) == im.labels[std::size_t(i)]);
+  CHECK(t.label({1.5, 0, 0}) == 1);  // tie: the smaller label
+  CHECK(t.label({1.6, 0, 0}) == 2);
+  CHECK(t.label({1.4, 0, 0}) == 1);
+  // Off the single row of voxels the outside (label 0) gains weight: more than half a voxel
+  // away it wins, as for the nearest-voxel function.
+  CHECK(t.label({1, 0.4, 0}) == 1);
+  CHECK(t.label({1, 0.6, 0}) == 0);
+  CHECK(t.label({-0.6, 0, 0}) == 0);
+  CHECK(t.label({NAN, 0, 0}) == 0);
+  // The crossing 1 -> 2 is bisected to the tie plane x = 1.5.
+  const auto h = t.intersect({0.2, 0.1, 0}, {2.9, 0.1, 0});
+  REQUIRE(h);
+  CHECK(h->label_before == 1);
+  CHECK(h->label_after == 2);
+  CHECK(h->patch == pair_patch_id(1, 2));
+  CHECK(h->point.x == doctest::Approx(1.5).epsilon(1e-5));
+}
+
+TEST_CASE("label_image_oracle: trilinear crossings are bipolar-safe and initial points lie on the boundary") {
+  LabelImageOptions o;
+  o.interpolation = LabelInterpolation::Trilinear;
+  const LabelImageOracle t(make_image(), o);
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> U(-1.1, 1.1);
+  int bipolar = 0, missing = 0, wrong_before = 0, same_after = 0, off = 0;
+  for (int n = 0; n < 3000; ++n) {
+    const Point3 a{U(rng), U(rng), U(rng)}, b{U(rng), U(rng), U(rng)};
+    const int la = t.label(a), lb = t.label(b);
+    const auto h = t.intersect(a, b);
+    if (la != lb) {
+      ++bipolar;
+      if (!h) {
+        ++missing;
+        continue;
+      }
+    }
+    if (!h) continue;
+    if (h->label_before != la) ++wrong_before;
+    if (h->label_after == h->label_before) ++same_after;
+    // The labels just before and just after the point along the segment are the reported ones.
+    const Point3 d = (1.0 / norm(b - a)) * (b - a);
+    const double eps = 10 * t.accuracy();
+    if (t.label(h->point - eps * d) != h->label_before || t.label(h->point + eps * d) != h->label_after) ++off;
+  }
+  CHECK(bipolar > 500);
+  CHECK(missing == 0);
+  CHECK(wrong_before == 0);
+  CHECK(same_after == 0);
+  CHECK(off <= 3);  // a second crossing within 10 accuracy() of the first is possible, rarely
+  // Initial points: within accuracy() of a label change.
+  const auto pts = t.initial_points(200);
+  CHECK(pts.size() >= 4);
+  int not_on = 0;
+  for (const auto& ip : pts) {
+    std::set<int> seen;
+    const double e = 2 * t.accuracy();
+    for (std::size_t ax = 0; ax < 3; ++ax)
+      for (double sgn : {-1.0, 1.0}) {
+        Point3 q = ip.point;
+        q[ax] += sgn * e;
+        seen.insert(t.label(q));
+      }
+    if (seen.size() < 2) ++not_on;
+  }
+  CHECK(not_on == 0);
+}

@@ -83,5 +83,59 @@ expect_exit 2 "bad output extension" -- "$M" --implicit sphere --out "$WORK/x.pn
 expect_exit 2 "bad facet angle" -- "$M" --implicit sphere --facet-angle 75 --quiet
 printf 'NRRD0004\ntype: uint8\ndimension: 3\nsizes: 4 4 4\nencoding: raw\n\n' > "$WORK/short.nrrd"
 expect_exit 2 "truncated image" -- "$M" --image "$WORK/short.nrrd" --quiet
+# Several nested closed surfaces as several labels: an octahedron inside another.
+python3 - "$WORK" <<'PY'
+import sys
+V=[(1,0,0),(-1,0,0),(0,1,0),(0,-1,0),(0,0,1),(0,0,-1)]
+F=[(0,2,4),(2,1,4),(1,3,4),(3,0,4),(2,0,5),(1,2,5),(3,1,5),(0,3,5)]
+def octa(name, s, c):
+    with open(sys.argv[1] + "/" + name, "w") as f:
+        f.write("OFF\n6 8 0\n")
+        for v in V: f.write("%r %r %r\n" % tuple(c[i] + s * v[i] for i in range(3)))
+        for t in F: f.write("3 %d %d %d\n" % t)
+octa("inner.off", 0.4, (0.1, 0, 0)); octa("cross.off", 0.6, (0.8, 0, 0))
+PY
+expect_exit 0 "two nested surfaces" -- "$M" --surface "$WORK/octa.off" --surface "$WORK/inner.off" --facet-size 0.1 --facet-distance 0.01 --cell-size 0.1 --quiet --stats-json "$WORK/nest.json"
+# Exact: outer octahedron 4/3, inner 4/3 * 0.4^3 = 0.08533.
+json_check "$WORK/nest.json" "sorted(j['labels'])==['1','2'] and j['components']==2 and j['watertight'] and abs(j['labels']['2']['volume']-0.085333)<0.1*0.085333 and abs(j['labels']['1']['volume']-(4/3-0.085333))<0.05*4/3" "nested surfaces: two labels with the shell and inner volumes"
+expect_exit 2 "crossing surfaces" -- "$M" --surface "$WORK/octa.off" --surface "$WORK/cross.off" --quiet
+expect_stderr "intersect" "crossing surfaces are named"
+
+# Per-label cell size: label 2 (inner ball) at 1 voxel, label 1 at 4.
+python3 - "$WORK/two.nrrd" <<'PY'
+import sys
+n=40
+def lab(i,j,k):
+    r2=(i-19.5)**2+(j-19.5)**2+(k-19.5)**2
+    return 2 if r2 < 7**2 else (1 if r2 < 17**2 else 0)
+with open(sys.argv[1],'wb') as f:
+    f.write(b"NRRD0004\ntype: uint8\ndimension: 3\nsizes: 40 40 40\nspacings: 1 1 1\nencoding: raw\n\n")
+    f.write(bytes(lab(i,j,k) for k in range(n) for j in range(n) for i in range(n)))
+PY
+expect_exit 0 "image, uniform size" -- "$M" --image "$WORK/two.nrrd" --facet-size 4 --cell-size 4 --quiet --stats-json "$WORK/lu.json"
+expect_exit 0 "--label-cell-size 2:1" -- "$M" --image "$WORK/two.nrrd" --facet-size 4 --cell-size 4 --label-cell-size 2:1 --quiet --stats-json "$WORK/ls.json"
+python3 - "$WORK/lu.json" "$WORK/ls.json" <<'PY' && echo "ok: label 2 at least 10x denser than with the uniform size" || { echo "FAIL: --label-cell-size did not densify label 2"; failures=$((failures+1)); }
+import json,sys
+u,g=(json.load(open(p))['labels'] for p in sys.argv[1:3])
+d=lambda l,k: l[k]['cells']/l[k]['volume']
+sys.exit(0 if d(g,'2')>=10*d(u,'2') and d(g,'1')<d(g,'2')/5 else 1)
+PY
+printf '# label size\n2 1\n\n1 3  # the shell\n' > "$WORK/sizes.txt"
+expect_exit 0 "--label-cell-size-file" -- "$M" --image "$WORK/two.nrrd" --facet-size 4 --cell-size 4 --label-cell-size-file "$WORK/sizes.txt" --quiet --stats-json "$WORK/lf.json"
+json_check "$WORK/lf.json" "j['labels']['2']['cells']/j['labels']['2']['volume'] > 5*j['labels']['1']['cells']/j['labels']['1']['volume']" "file sizes applied"
+for bad in "2" "a:1" "1:-2" "0:1" "2:1x" ":3"; do
+  expect_exit 2 "malformed --label-cell-size $bad" -- "$M" --image "$WORK/two.nrrd" --label-cell-size "$bad" --quiet
+  expect_stderr "label-cell-size" "malformed --label-cell-size $bad is named"
+done
+expect_exit 2 "label given twice" -- "$M" --image "$WORK/two.nrrd" --label-cell-size 2:1 --label-cell-size 2:3 --quiet
+expect_stderr "twice" "duplicate label message"
+printf '2 1\n1 x\n' > "$WORK/badsizes.txt"
+expect_exit 2 "malformed size file" -- "$M" --image "$WORK/two.nrrd" --label-cell-size-file "$WORK/badsizes.txt" --quiet
+expect_stderr "badsizes.txt:2" "size file error names the line"
+expect_exit 2 "missing size file" -- "$M" --image "$WORK/two.nrrd" --label-cell-size-file "$WORK/none.txt" --quiet
+expect_exit 0 "trilinear label interpolation" -- "$M" --image "$WORK/two.nrrd" --image-interpolation trilinear --facet-size 4 --facet-distance 0.4 --cell-size 4 --quiet --stats-json "$WORK/tri.json"
+json_check "$WORK/tri.json" "sorted(j['labels'])==['1','2'] and j['components']==2 and j['manifold'] and abs(j['labels']['2']['volume']-4/3*3.14159*7**3)<0.1*4/3*3.14159*7**3" "trilinear image: two labels, inner ball volume"
+expect_exit 2 "bad interpolation" -- "$M" --image "$WORK/two.nrrd" --image-interpolation cubic --quiet
+expect_stderr "image-interpolation" "bad interpolation is named"
 expect_exit 2 "tessera-quality on a missing file" -- "$Q" "$WORK/none.mesh"
 finish

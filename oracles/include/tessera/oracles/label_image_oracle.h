@@ -24,6 +24,17 @@
 /// farthest-point sampling over the first 256 boundary faces met by the flood fill (a lone seed
 /// may have no restricted facet around it). Then farthest-point sampling over (at most 20000
 /// sampled) boundary face centres adds points up to n. Memory: 4 bytes per voxel during the call.
+///
+/// With LabelInterpolation::Trilinear (CGAL's labellized trilinear interpolation, the label
+/// function of Labeled_mesh_domain_3::create_labeled_image_mesh_domain): label(p) is the label
+/// with the largest total trilinear weight among the 8 voxel centres around p (voxels outside the
+/// image count as label 0; ties go to the smaller label). Its boundary is no longer made of voxel
+/// faces: it cuts the voxel corners and edges, so a facet-distance bound below the voxel size no
+/// longer chases staircase steps. intersect() then samples the segment every half voxel (clipped
+/// to bbox()) and bisects each label change to accuracy(): a bipolar segment always gets a
+/// crossing with label_before == label(a); structures thinner than half a voxel along the
+/// segment can be missed between samples. Initial points are the same face centres, each moved
+/// by bisection between the two voxel centres of its face onto the interpolated boundary.
 
 #include <cstdint>
 #include <vector>
@@ -33,8 +44,15 @@
 
 namespace tessera::oracles {
 
+/// The label function of LabelImageOracle (see the file comment).
+enum class LabelInterpolation {
+  Nearest,    ///< the label of the voxel containing p (boundary = voxel faces); exact walk
+  Trilinear,  ///< the label of largest trilinear weight among the 8 nearest voxel centres
+};
+
 /// Options of LabelImageOracle.
 struct LabelImageOptions {
+  LabelInterpolation interpolation = LabelInterpolation::Nearest;  ///< label function
   double relative_accuracy = 1e-6;   ///< the accuracy() reported (the points are much better)
   int min_points_per_component = 4;  ///< initial_points(): at least this many per component
                                      ///< when it has that many boundary faces
@@ -70,6 +88,13 @@ class LabelImageOracle final : public Oracle {
   /// when count_all, else stops after `capacity`.
   std::size_t walk(const Point3& a, const Point3& b, Intersection* out, std::size_t capacity,
                    bool count_all) const;
+  /// The Trilinear counterpart of walk(): half-voxel sampling and bisection.
+  std::size_t sampled_walk(const Point3& a, const Point3& b, Intersection* out,
+                           std::size_t capacity, bool count_all) const;
+  int nearest_label(const Point3& p) const;
+  /// Trilinear: moves face-centre points onto the interpolated boundary (see the file comment).
+  void snap_to_boundary(std::vector<InitialPoint>& points) const;
+  int trilinear_label(const Point3& p) const;
 
   LabelImage image_;
   LabelImageOptions options_;

@@ -18,9 +18,11 @@
 ///
 /// label(p) = number of components that enclose p (the winding number of p with every
 /// component oriented outward): 1 inside a single surface, 2 inside a surface nested in another,
-/// and so on; 0 outside. Exact for p off the surface: a ray from p to a far point in a
-/// pseudo-random direction is tested against every triangle with exact orient3d; if it meets an
-/// edge or a vertex or lies in a triangle's plane (decided exactly), another direction is tried.
+/// and so on; 0 outside. Exact for p off the surface: a ray from p to a point just outside the
+/// bounding box, leaving through the box face nearest to p in a pseudo-randomly tilted direction
+/// (short rays meet few triangles), is tested against the triangles with exact orient3d; if it
+/// meets an edge or a vertex or its end lies in a triangle's plane (decided exactly), another
+/// tilt is tried.
 /// A point on the surface gets the label on the side the ray leaves it towards (one of the two
 /// adjacent labels).
 ///
