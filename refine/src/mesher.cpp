@@ -304,7 +304,10 @@ MeshResult Refiner::run() {
       const Index v = dirty_vertices_.back();
       dirty_vertices_.pop_back();
       dirty_flag_[v] = 0;
-      if (rc_.vertex_is_manifold(v)) continue;
+      // Junction vertices (three or more subdomains meet) cannot have a disk star: the criterion
+      // applies to vertices of one interface only, as CGAL Mesh_3's does without protected
+      // features (protecting junction curves with weighted points, Dey-Levine, is future work).
+      if (rc_.vertex_is_manifold(v) || rc_.vertex_on_junction(v)) continue;
       // Refine the largest surface ball around the singular vertex.
       Index best = NONE;
       double best_r2 = -1;

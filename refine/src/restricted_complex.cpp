@@ -221,6 +221,20 @@ void RestrictedComplex::update(const std::vector<Index>& destroyed,
   }
 }
 
+bool RestrictedComplex::vertex_on_junction(Index v) const {
+  const std::vector<Index>& list = vertex_facets(v);
+  if (list.empty()) return false;
+  auto pair_of = [&](Index id) {
+    const SurfaceFacet& f = facets_[id];
+    const int a = label_[f.cell[0]], b = label_[f.cell[1]];
+    return std::pair{std::min(a, b), std::max(a, b)};
+  };
+  const auto first = pair_of(list[0]);
+  for (Index id : list)
+    if (pair_of(id) != first) return true;
+  return false;
+}
+
 bool RestrictedComplex::vertex_is_manifold(Index v) const {
   const std::vector<Index>& list = vertex_facets(v);
   if (list.empty()) return true;

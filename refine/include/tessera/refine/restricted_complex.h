@@ -125,6 +125,10 @@ class RestrictedComplex {
   /// True when the restricted facets around v form one topological disk (each link vertex has
   /// degree two and the link is one cycle), or v has no restricted facet.
   bool vertex_is_manifold(Index v) const;
+  /// True when the restricted facets around v separate more than one pair of labels (v is on a
+  /// curve or point where three or more subdomains meet: a multi-material junction). Its star
+  /// cannot be a disk; the manifold criterion does not apply there.
+  bool vertex_on_junction(Index v) const;
   /// Number of oracle intersect() calls that found no crossing on a bipolar edge (should be 0).
   std::size_t missed_crossings() const { return missed_; }
 
