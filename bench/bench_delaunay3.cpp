@@ -12,7 +12,11 @@
 /// minus the baseline, i.e. the memory of the structure being built. Medians over --runs runs;
 /// ratios are ours / CGAL's (below 1 is better).
 ///
-/// Flags: --n N, --runs N (default 3), --json FILE, --skip-cgal, --with-cgal-10m, --skip-10m.
+/// Optional: --sphere N adds N points on the unit sphere (nearly cospherical: most in-sphere tests
+/// leave the filters for the exact stage), ours and CGAL's.
+///
+/// Flags: --n N, --runs N (default 3), --json FILE, --skip-cgal, --with-cgal-10m, --skip-10m,
+/// --sphere N, --only CASE (run just that case: uniform, weighted, grid50, sphere, uniform10m).
 
 #include <CGAL/Delaunay_triangulation_3.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -213,6 +217,8 @@ int bench_delaunay3(int argc, char** argv) {
   int runs = 3;
   std::string json;
   bool skip_cgal = false, cgal_10m = false, skip_10m = false;
+  std::size_t sphere_n = 0;
+  std::string only;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> std::string {
@@ -225,9 +231,11 @@ int bench_delaunay3(int argc, char** argv) {
     else if (a == "--skip-cgal") skip_cgal = true;
     else if (a == "--with-cgal-10m") cgal_10m = true;
     else if (a == "--skip-10m") skip_10m = true;
+    else if (a == "--sphere") sphere_n = std::size_t(std::stod(next()));
+    else if (a == "--only") only = next();
     else if (a == "--help" || a == "-h") {
       std::printf("tessera-bench delaunay3 [--n N] [--runs N] [--json FILE] [--skip-cgal] "
-                  "[--with-cgal-10m] [--skip-10m]\n");
+                  "[--with-cgal-10m] [--skip-10m] [--sphere N] [--only CASE]\n");
       return 0;
     } else {
       throw InvalidInput("bench delaunay3: unknown flag " + a);
@@ -242,12 +250,20 @@ int bench_delaunay3(int argc, char** argv) {
     bool with_cgal;
   };
   std::vector<Case> cases;
-  cases.push_back({"uniform", random_points3(n, Distribution::uniform, 1), {}, false, !skip_cgal});
+  auto want = [&](const char* name) { return only.empty() || only == name; };
+  if (want("uniform"))
+    cases.push_back({"uniform", random_points3(n, Distribution::uniform, 1), {}, false, !skip_cgal});
   // Weights up to 0.3 x the squared mean spacing n^(-2/3): a few percent of the points hidden.
-  cases.push_back({"weighted", random_points3(n, Distribution::uniform, 2),
-                   random_weights(n, 0.3 * std::pow(double(n), -2.0 / 3.0), 3), true, !skip_cgal});
-  cases.push_back({"grid50", random_points3(125000, Distribution::grid, 0), {}, false, !skip_cgal});
-  if (!skip_10m)
+  if (want("weighted"))
+    cases.push_back({"weighted", random_points3(n, Distribution::uniform, 2),
+                     random_weights(n, 0.3 * std::pow(double(n), -2.0 / 3.0), 3), true,
+                     !skip_cgal});
+  if (want("grid50"))
+    cases.push_back({"grid50", random_points3(125000, Distribution::grid, 0), {}, false, !skip_cgal});
+  if (sphere_n > 0 && want("sphere"))
+    cases.push_back({"sphere", random_points3(sphere_n, Distribution::sphere, 5), {}, false,
+                     !skip_cgal});
+  if (!skip_10m && want("uniform10m"))
     cases.push_back({"uniform10m", {}, {}, false, !skip_cgal && cgal_10m});
 
   std::vector<CaseResult> results;

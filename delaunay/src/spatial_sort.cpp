@@ -16,22 +16,23 @@ std::uint64_t hilbert_key(const std::uint32_t (&q)[D], int bits) {
   std::uint32_t x[D];
   for (int i = 0; i < D; ++i) x[i] = q[i];
   const std::uint32_t m = std::uint32_t(1) << (bits - 1);
+  // Branch-free (the tested bits are random: a branch per bit and axis would mispredict about
+  // half the time); computes exactly Skilling's
+  //   if (x[i] & qq) x[0] ^= p; else { t = (x[0] ^ x[i]) & p; x[0] ^= t; x[i] ^= t; }
+  // (for i == 0 the else branch is a no-op, t being 0).
   for (std::uint32_t qq = m; qq > 1; qq >>= 1) {  // inverse undo
     const std::uint32_t p = qq - 1;
     for (int i = 0; i < D; ++i) {
-      if (x[i] & qq) {
-        x[0] ^= p;
-      } else {
-        const std::uint32_t t = (x[0] ^ x[i]) & p;
-        x[0] ^= t;
-        x[i] ^= t;
-      }
+      const std::uint32_t set = 0u - std::uint32_t((x[i] & qq) != 0);  // all ones if bit set
+      const std::uint32_t t = (x[0] ^ x[i]) & p & ~set;
+      x[0] ^= (p & set) | t;
+      if (i != 0) x[i] ^= t;
     }
   }
   for (int i = 1; i < D; ++i) x[i] ^= x[i - 1];  // Gray encode
   std::uint32_t t = 0;
   for (std::uint32_t qq = m; qq > 1; qq >>= 1)
-    if (x[D - 1] & qq) t ^= qq - 1;
+    t ^= (qq - 1) & (0u - std::uint32_t((x[D - 1] & qq) != 0));
   for (int i = 0; i < D; ++i) x[i] ^= t;
   std::uint64_t key = 0;
   for (int b = bits - 1; b >= 0; --b)

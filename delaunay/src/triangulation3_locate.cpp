@@ -99,6 +99,13 @@ Location Triangulation3::locate_(const Point3& p, Index hint) const {
       continue;
     }
     const Point3* q[4] = {&points_[cv[0]], &points_[cv[1]], &points_[cv[2]], &points_[cv[3]]};
+    // This is usually the last cell of the walk and the seed of the conflict search, which
+    // reads the neighbours' vertices and marks first: ask for them now.
+    for (int k = 0; k < 4; ++k) {
+      const Index n = cell_neighbor_[4 * c + Index(k)] >> 2;
+      __builtin_prefetch(&cell_vertex_[4 * n]);
+      __builtin_prefetch(&cell_mark_[n]);
+    }
     const int start = int(xorshift(rng_) & 3u);
     int zeros = 0, zk[4] = {-1, -1, -1, -1};
     bool moved = false;

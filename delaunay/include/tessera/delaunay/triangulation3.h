@@ -327,17 +327,20 @@ class Triangulation3 {
   std::vector<Index> created_cells_;     ///< cells created by the last star
   std::vector<Index> orphan_hidden_;     ///< hidden points to re-attach after a star
   std::vector<Index> newly_hidden_;      ///< vertices hidden by the last insertion
-  struct NewCell { Index v[4]; Index local[4]; Index outside; int k; };
-  std::vector<NewCell> new_cells_;
   struct EdgeSlot { std::uint64_t key; Index facet; };
   std::vector<EdgeSlot> edge_table_;     ///< edge -> facet, for huge cavities
-  std::vector<Index> edge_matrix_;       ///< local edge -> facet, nb x nb
+  std::vector<Index> edge_matrix_;       ///< directed local edge -> facet, nb x nb
   std::vector<Index> vertex_tag_;        ///< per vertex slot: local id during a star, else NONE
-  std::vector<Index> tagged_;            ///< vertices tagged by the current star
+  std::vector<Index> tagged_;            ///< vertices tagged by the current star (a buffer:
+                                         ///< only grows, its size is not the tag count)
 
   /// Batch mode: star_conflict_region_ records vertex_cell_ only for the new vertex; I3 is
   /// restored by rebuild_vertex_cells_() at the end of the batch.
   bool lazy_vertex_cells_ = false;
+  /// Batch mode only (0 otherwise): an in-sphere error bound valid for any five points of the
+  /// batch's bounding box (insphere_, triangulation3.cpp); cleared when the batch ends.
+  double static_insphere_eps_ = 0;
+  double static_power_eps_ = 0;  ///< the same for the power test (regular), 0 when unused
 
   // ---- internal routines (triangulation3.cpp) ----
   /// Sets vertex_cell_ / infinite_cell_ from a pass over all cells (restores I3 for alive ones).
@@ -371,8 +374,9 @@ class Triangulation3 {
   /// Re-triangulates the marked conflict region by starring its boundary from vertex v:
   /// precondition: conflict_cells_ / boundary_facets_ describe a region star-shaped from v
   /// (every boundary facet strictly visible from point(v) through the region), cells marked
-  /// MARK_CONFLICT, rejected neighbours possibly MARK_TESTED. Reports to the observer, recycles
-  /// the region's cells, clears the scratch marks, hides vertices of the region that are not on
+  /// MARK_CONFLICT, rejected neighbours possibly MARK_TESTED. Reports to the observer, writes
+  /// the new cells to free cells and then frees the region's cells (so the destroyed cells are
+  /// read in place, never overwritten), clears the scratch marks, hides vertices of the region that are not on
   /// its boundary (regular) and re-attaches hidden points. This is the routine removal and
   /// set_weight reuse ("insert into a given conflict region").
   void star_conflict_region_(Index v);
