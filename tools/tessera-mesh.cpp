@@ -20,12 +20,14 @@
 #include "tessera/io/surface.h"
 #include "tessera/io/tet_mesh.h"
 #include "tessera/kernel/predicate_stats.h"
+#include "tessera/optimize/optimizer.h"
 #include "tessera/optimize/quality.h"
 #include "tessera/oracles/implicit_oracle.h"
 #include "tessera/oracles/label_image_oracle.h"
 #include "tessera/oracles/label_sizing.h"
 #include "tessera/oracles/nested_surface_oracle.h"
 #include "tessera/oracles/surface_oracle.h"
+#include "tessera/refine/mesh_complex.h"
 #include "tessera/refine/mesher.h"
 #include "quality_json.h"
 #include "tool_support.h"
@@ -36,6 +38,7 @@ namespace {
 
 struct Options {
   std::string implicit, implicit_expr, image, out, stats_json, optimize;
+  double optimize_seconds = 0;
   std::vector<std::string> surfaces;     // --surface, repeatable: several give nested labels
   std::vector<std::string> label_sizes;  // --label-cell-size L:S, repeatable
   std::string label_size_file;           // --label-cell-size-file F, lines "L S"
@@ -143,8 +146,12 @@ int run(Options& o) {
       std::printf("%-12s %s   (%s)\n", s.name.c_str(), s.formula.c_str(), s.description.c_str());
     return tools::kOk;
   }
-  if (!o.optimize.empty())
-    throw tools::UsageError("--optimize " + o.optimize + ": mesh optimizers (odt, lloyd, perturb, exude) are not available in this version");
+  std::vector<optimize::Optimizer> optimizers;
+  if (!o.optimize.empty()) {
+    optimizers = optimize::parse_optimizers(o.optimize);  // InvalidInput names the bad entry
+    if (o.mesh.surface_only)
+      throw tools::UsageError("--optimize " + o.optimize + ": the optimizers work on volume meshes (drop --surface-only)");
+  }
   if (!o.out.empty()) {
     const bool ok = io::is_tet_mesh_file(o.out) || (o.mesh.surface_only && io::is_surface_file(o.out));
     if (!ok)
@@ -172,7 +179,39 @@ int run(Options& o) {
     };
   }
   kernel::reset_predicate_stats();
-  const refine::MeshResult r = refine::mesh_domain(*oracle, o.mesh);
+  // Exudation changes vertex weights: it needs the regular triangulation from the start.
+  refine::MeshComplex complex(*oracle, optimize::needs_regular(optimizers)
+                                           ? delaunay::Triangulation3::Kind::regular
+                                           : delaunay::Triangulation3::Kind::delaunay);
+  refine::MeshResult r = refine::mesh_domain(complex, o.mesh);
+  nlohmann::json passes = nlohmann::json::array();
+  double seconds_optimize = 0, min_dihedral_refined = 0;
+  if (!optimizers.empty()) {
+    Timer topt;
+    min_dihedral_refined = optimize::mesh_quality(r.volume).min_dihedral_deg;
+    optimize::OptimizeOptions oo;
+    oo.sequence = optimizers;
+    oo.facet_angle_deg = o.mesh.facet.angle_deg;
+    oo.max_seconds = o.optimize_seconds;
+    oo.perturb.seed = o.mesh.seed + 1;
+    const optimize::OptimizeReport rep = optimize::optimize_mesh(complex, oo);
+    for (const auto& p : rep.passes) {
+      passes.push_back({{"name", p.name},
+                        {"iterations", p.iterations},
+                        {"seconds", p.seconds},
+                        {"min_dihedral_before_deg", p.min_dihedral_before},
+                        {"min_dihedral_after_deg", p.min_dihedral_after},
+                        {"changes_tried", p.counters.tried},
+                        {"changes_kept", p.counters.accepted},
+                        {"stop", p.stop}});
+      if (!o.quiet)
+        log::progress("tessera-mesh: ", p.name, ": min dihedral ", p.min_dihedral_before, " -> ",
+                  p.min_dihedral_after, " deg, ", p.counters.accepted, "/", p.counters.tried,
+                  " changes kept, ", p.seconds, " s (", p.stop, ")");
+    }
+    refine::extract_result(complex, o.mesh, r);
+    seconds_optimize = topt.seconds();
+  }
 
   nlohmann::json j;
   const auto& s = r.surface_stats;
@@ -199,8 +238,13 @@ int run(Options& o) {
   j["encroachments"] = r.encroachments;
   j["missed_crossings"] = r.missed_crossings;
   j["triangulation_valid"] = r.triangulation_valid;
+  j["complex_valid"] = r.complex_valid;
   j["seconds_refine"] = r.seconds_refine;
-  j["seconds_optimize"] = 0.0;
+  j["seconds_optimize"] = seconds_optimize;
+  if (!optimizers.empty()) {
+    j["optimize"] = passes;
+    j["min_dihedral_refined_deg"] = min_dihedral_refined;
+  }
   if (!o.out.empty()) {
     if (!o.mesh.surface_only) {
       io::write_tet_mesh(o.out, r.volume);
@@ -224,15 +268,15 @@ int run(Options& o) {
               refine::to_string(r.status), std::size_t(j["vertices"]), r.surface.triangles.size(),
               r.volume.tets.size(), s.components, s.euler_characteristic,
               s.manifold ? "manifold" : "NOT manifold", s.watertight ? "watertight" : "NOT watertight");
-  std::printf("min facet angle %.2f deg, max surface distance %.3g; refine %.3f s, total %.3f s, peak RSS %.1f MiB\n",
-              s.min_facet_angle_deg, s.max_surface_distance, r.seconds_refine, double(j["seconds_total"]),
-              double(peak_rss_bytes()) / (1 << 20));
+  std::printf("min facet angle %.2f deg, max surface distance %.3g; refine %.3f s, optimize %.3f s, total %.3f s, peak RSS %.1f MiB\n",
+              s.min_facet_angle_deg, s.max_surface_distance, r.seconds_refine, seconds_optimize,
+              double(j["seconds_total"]), double(peak_rss_bytes()) / (1 << 20));
   if (!o.mesh.surface_only)
     std::printf("dihedral min %.2f max %.2f deg, %zu cells below 10 deg, max radius-edge %.3f, volume %.6g\n",
                 double(j["min_dihedral_deg"]), double(j["max_dihedral_deg"]), std::size_t(j["cells_below_10deg"]),
                 j["max_radius_edge_ratio"].is_number() ? double(j["max_radius_edge_ratio"]) : -1.0,
                 double(j["volume"]));
-  if (o.mesh.validate && !r.triangulation_valid) {
+  if (o.mesh.validate && !(r.triangulation_valid && r.complex_valid)) {
     std::fprintf(stderr, "tessera-mesh: validation failed: %s\n", r.validation_message.c_str());
     return tools::kInvalidResult;
   }
@@ -266,7 +310,8 @@ int main(int argc, char** argv) {
                  "other labels use --cell-size)")->allow_extra_args(false);
   app.add_option("--label-cell-size-file", o.label_size_file, "per-label cell sizes: lines 'L S' (# comments)");
   app.add_flag("--surface-only", o.mesh.surface_only, "mesh the surface only");
-  app.add_option("--optimize", o.optimize, "optimizers, comma-separated: odt,lloyd,perturb,exude");
+  app.add_option("--optimize", o.optimize, "optimizers, comma-separated: odt,lloyd,perturb,exude (run in that order)");
+  app.add_option("--optimize-max-seconds", o.optimize_seconds, "time limit of the optimizers together (default: none)");
   app.add_option("--seed", o.mesh.seed, "seed of randomized choices");
   app.add_option("--max-vertices", o.mesh.budget.max_vertices, "vertex budget (status 'vertex budget' when reached)");
   app.add_option("--max-seconds", o.mesh.budget.max_seconds, "time budget in seconds (status 'time budget')");

@@ -138,4 +138,14 @@ json_check "$WORK/tri.json" "sorted(j['labels'])==['1','2'] and j['components']=
 expect_exit 2 "bad interpolation" -- "$M" --image "$WORK/two.nrrd" --image-interpolation cubic --quiet
 expect_stderr "image-interpolation" "bad interpolation is named"
 expect_exit 2 "tessera-quality on a missing file" -- "$Q" "$WORK/none.mesh"
+
+# Optimizers: the sequence raises the minimum dihedral angle, reports each pass, validates.
+expect_exit 0 "odt,perturb,exude" -- "$M" --implicit sphere --facet-size 0.12 --facet-distance 0.012 --cell-size 0.12 --optimize exude,odt,perturb --validate --quiet --out "$WORK/opt.mesh" --stats-json "$WORK/opt.json"
+json_check "$WORK/opt.json" "[p['name'] for p in j['optimize']]==['odt','perturb','exude'] and j['seconds_optimize']>0 and j['min_dihedral_deg']>j['min_dihedral_refined_deg'] and j['min_dihedral_deg']>=15 and j['max_dihedral_deg']<=165 and j['complex_valid'] and j['manifold'] and j['euler_characteristic']==2" "optimized sphere: passes in order, 15..165 degrees, valid"
+expect_exit 0 "tessera-quality on the optimized mesh" -- "$Q" "$WORK/opt.mesh" --stats-json "$WORK/optq.json"
+json_check "$WORK/optq.json" "j['inverted_cells']==0 and j['min_dihedral_deg']>=15" "optimized mesh read back"
+expect_exit 2 "unknown optimizer" -- "$M" --implicit sphere --optimize odt,smooth --quiet
+expect_stderr "smooth" "unknown optimizer is named"
+expect_exit 2 "optimizer on a surface mesh" -- "$M" --implicit sphere --surface-only --optimize odt --quiet
+expect_stderr "surface-only" "surface-only conflict is named"
 finish
