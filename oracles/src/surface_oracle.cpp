@@ -276,10 +276,20 @@ int SurfaceOracle::winding(const Point3& p) const {
     if (p[i] - box_.lo[i] < nearest) nearest = p[i] - box_.lo[i], axis = i, side = -1;
     if (box_.hi[i] - p[i] < nearest) nearest = box_.hi[i] - p[i], axis = i, side = 1;
   }
+  // A point exactly on the surface belongs to the side behind the surface (the closed set of
+  // the inside): found on the first ray (p on a triangle), then the ray is re-shot inward
+  // through the whole model. Without this, boundary points of an axis-aligned box (whose faces
+  // are its bounding box's) were all outside, and a cube whose cells all had circumcenters on
+  // its faces came out as an empty mesh.
+  bool inward = false;
+  Point3 inward_dir{0, 0, 0};
   for (std::uint64_t attempt = 0;; ++attempt) {
     Point3 dir;
     double len;
-    if (attempt == 0 && options_.first_ray_direction) {
+    if (inward) {
+      dir = inward_dir + 0.25 * ray_direction(attempt * 7919u + 17u);
+      len = far_ / norm(dir);
+    } else if (attempt == 0 && options_.first_ray_direction) {
       dir = (1.0 / norm(*options_.first_ray_direction)) * *options_.first_ray_direction;
       len = far_;
     } else {
@@ -290,13 +300,20 @@ int SurfaceOracle::winding(const Point3& p) const {
     }
     const Point3 q = p + len * dir;
     int w = 0;
-    bool degenerate = false;
+    bool degenerate = false, on_surface = false;
     double tmax = 1.0;
     tree_.query_segment(p, q, tmax, [&](Index t) {
       const Point3 &a = V[T[t][0]], &b = V[T[t][1]], &c = V[T[t][2]];
       const Sign s1 = orient3d(a, b, c, p), s2 = orient3d(a, b, c, q);
       if (s2 == Sign::ZERO) {  // the far point on a triangle's plane: re-shoot
         degenerate = true;
+        return false;
+      }
+      if (s1 == Sign::ZERO && !inward && coplanar_point_in_triangle(p, a, b, c)) {
+        // p on the surface: shoot again, into the side behind triangle t's outward normal.
+        const Point3 n = cross(b - a, c - a);
+        inward_dir = (-double(orientation_[std::size_t(component_[t])]) / norm(n)) * n;
+        on_surface = true;
         return false;
       }
       if (s1 == Sign::ZERO || s1 == s2) return true;  // p on the plane: leaves it, no crossing
@@ -312,6 +329,10 @@ int SurfaceOracle::winding(const Point3& p) const {
       w += (s1 == Sign::NEGATIVE ? 1 : -1) * orientation_[std::size_t(component_[t])];
       return true;
     });
+    if (on_surface) {
+      inward = true;
+      continue;
+    }
     if (!degenerate) return w;
   }
 }

@@ -360,7 +360,15 @@ MeshResult mesh_domain(MeshComplex& complex, const MeshOptions& options) {
   validate(options.facet);
   if (!options.surface_only) validate(options.cell);
   Refiner r(complex, options);
-  return r.run();
+  MeshResult res = r.run();
+  // Never hand back an empty mesh as a success: it means the oracle labelled every cell outside
+  // (or found no surface), which a user must hear about.
+  const bool empty = options.surface_only ? res.surface.triangles.empty() : res.volume.tets.empty();
+  if (empty && res.status == MeshStatus::Done)
+    throw InvalidInput(std::string("mesh_domain: the refinement ended with an empty mesh (no ") +
+                       (options.surface_only ? "restricted facet" : "cell inside the domain") +
+                       "): check that the domain is closed and inside its bounding sphere");
+  return res;
 }
 
 void extract_result(const MeshComplex& mc, const MeshOptions& opt, MeshResult& res) {

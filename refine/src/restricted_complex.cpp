@@ -13,12 +13,40 @@ namespace tessera::refine {
 
 // ---- constructions ------------------------------------------------------------------------------
 
-// The kernel's robust constructions (correctly rounded on ill-conditioned input, ~45 ns on
-// the double stage): a plain Cramer formula loses every digit on nearly flat cells, which are
-// common on planar boundaries (coplanar surface samples near an edge of a polyhedron), and a
-// wrong circumcenter gives a wrong label and a dual segment that misses the surface (found on an
-// axis-aligned cube: missed crossings, then runaway manifold refinement).
+// Cramer's rule on translated coordinates, accepted when the center it gives is equidistant
+// from the four vertices to within 1e-6 of the squared radius; otherwise (a nearly flat cell,
+// where Cramer loses every digit: common on planar boundaries, e.g. coplanar surface samples
+// near an edge of a polyhedron) the kernel's robust construction, correctly rounded. A wrong
+// center means a wrong label and a dual segment that misses the surface (found on an
+// axis-aligned cube: missed crossings, then runaway manifold refinement). Always using the
+// kernel (its certified double stage rejects far more cells than this residual test) doubled
+// the meshing time of labeled images, whose grid-aligned samples make many flat-ish cells.
+// An accuracy switch between two constructions, not a combinatorial decision.
+namespace {
+Point3 cramer_center(const Point3& a, const Point3& b, const Point3& c, const Point3& d, double wa,
+                     double wb, double wc, double wd) {
+  const Point3 ba = b - a, ca = c - a, da = d - a;
+  const double lb = squared_norm(ba) - wb + wa, lc = squared_norm(ca) - wc + wa,
+               ld = squared_norm(da) - wd + wa;
+  const Point3 cxd = cross(ca, da), dxb = cross(da, ba), bxc = cross(ba, ca);
+  const double det = dot(ba, cxd);
+  return a + (0.5 / det) * (lb * cxd + lc * dxb + ld * bxc);
+}
+
+bool equidistant(const Point3& x, const Point3& a, const Point3& b, const Point3& c, const Point3& d,
+                 double wa, double wb, double wc, double wd) {
+  if (!is_finite(x)) return false;
+  const double pa = squared_distance(x, a) - wa, pb = squared_distance(x, b) - wb,
+               pc = squared_distance(x, c) - wc, pd = squared_distance(x, d) - wd;
+  const double scale = std::max({std::abs(pa), squared_distance(x, a), 1e-300});
+  const double tol = 1e-6 * scale;
+  return std::abs(pb - pa) <= tol && std::abs(pc - pa) <= tol && std::abs(pd - pa) <= tol;
+}
+}  // namespace
+
 Point3 tetrahedron_circumcenter(const Point3& a, const Point3& b, const Point3& c, const Point3& d) {
+  const Point3 x = cramer_center(a, b, c, d, 0, 0, 0, 0);
+  if (equidistant(x, a, b, c, d, 0, 0, 0, 0)) return x;
   try {
     return kernel::circumcenter(a, b, c, d);
   } catch (const InvalidInput&) {
@@ -31,6 +59,8 @@ Point3 tetrahedron_circumcenter(const Point3& a, const Point3& b, const Point3& 
 
 Point3 tetrahedron_orthocenter(const WeightedPoint3& a, const WeightedPoint3& b,
                                const WeightedPoint3& c, const WeightedPoint3& d) {
+  const Point3 x = cramer_center(a.p, b.p, c.p, d.p, a.w, b.w, c.w, d.w);
+  if (equidistant(x, a.p, b.p, c.p, d.p, a.w, b.w, c.w, d.w)) return x;
   try {
     return kernel::orthocenter(a, b, c, d);
   } catch (const InvalidInput&) {

@@ -29,3 +29,39 @@ TEST_CASE("mesher regression: octahedron_planar_faces_infinite_circumcenter") {
   CHECK(r.surface_stats.watertight);
   CHECK(r.surface_stats.min_facet_angle_deg >= 30.0 - 1e-9);
 }
+
+// Caught two bugs on an axis-aligned cube (OFF, 12 triangles): a plain-double circumcenter of a
+// nearly flat cell mislabelled it (missed crossings, runaway refinement), and, once the
+// surface oracle's inside ray left through the nearest face of the bounding box, every
+// circumcenter lying exactly on a face was labelled outside and the mesh came out empty.
+TEST_CASE("mesher regressions: axis-aligned cube (boundary points, flat cells)") {
+  TriangleSurface cube;
+  for (int i = 0; i < 8; ++i)
+    cube.vertices.push_back({(i & 1) ? 0.5 : -0.5, (i & 2) ? 0.5 : -0.5, (i & 4) ? 0.5 : -0.5});
+  cube.triangles = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+                    {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+  const oracles::SurfaceOracle oracle(cube);
+  CHECK(oracle.label({0, 0, 0.5}) == 1);  // on a face: the closed inside
+  CHECK(oracle.label({0.5, 0.5, 0}) == 1);
+  CHECK(oracle.label({0, 0, 0.5000001}) == 0);
+  refine::MeshOptions opt;
+  opt.facet.size = 0.1;
+  opt.facet.distance = 0.01;
+  opt.surface_only = true;
+  opt.budget.max_seconds = 30;
+  const auto s = refine::mesh_domain(oracle, opt);
+  CHECK(s.status == refine::MeshStatus::Done);
+  CHECK(s.surface_stats.euler_characteristic == 2);
+  CHECK(s.surface_stats.manifold);
+  opt.surface_only = false;
+  opt.facet.size = 0.2;
+  opt.facet.distance = 0.02;
+  opt.cell.size = 0.2;
+  opt.validate = true;
+  const auto v = refine::mesh_domain(oracle, opt);
+  CHECK(v.status == refine::MeshStatus::Done);
+  CHECK(v.triangulation_valid);
+  CHECK(v.complex_valid);
+  CHECK(v.surface_stats.euler_characteristic == 2);
+  CHECK(v.volume_measure == doctest::Approx(1.0).epsilon(0.01));
+}

@@ -23,9 +23,9 @@
 /// - Over a regular triangulation (sliver exudation gives vertices weights) "circumcenter" reads
 ///   "orthocenter" everywhere: labels at the dual power-diagram vertices, dual edges on the
 ///   facet's power line, radii as power radii (|c - p|^2 - w_p).
-/// - Cell circumcenters come from the kernel's robust construction (a few ulps, correctly rounded
-///   when ill-conditioned): they decide labels and approximate conflict tests; every
-///   combinatorial decision of the triangulation stays exact.
+/// - Cell circumcenters are checked constructions (tetrahedron_circumcenter: never the garbage a
+///   plain formula gives on a nearly flat cell): they decide labels and approximate conflict
+///   tests; every combinatorial decision of the triangulation stays exact.
 /// - Far vertices: the refiner first inserts a few bounding points far from the domain (at more
 ///   than 3 bounding radii from its centre). No point of the domain can then lie in the Voronoi
 ///   cell of a far vertex (a surface sample is always nearer), so facets and cells with a far
@@ -167,12 +167,13 @@ class RestrictedComplex {
   bool weighted_ = false;  // a regular triangulation: orthocenters instead of circumcenters
 };
 
-/// Circumcenter of the tetrahedron a, b, c, d: kernel::circumcenter (correctly rounded when
-/// ill-conditioned); not finite (infinities) for an exactly flat tetrahedron.
+/// Circumcenter of the tetrahedron a, b, c, d: Cramer's rule when its result is equidistant
+/// from the vertices to 1e-6 of the squared radius, else kernel::circumcenter (correctly
+/// rounded); not finite (infinities) for an exactly flat tetrahedron.
 Point3 tetrahedron_circumcenter(const Point3& a, const Point3& b, const Point3& c, const Point3& d);
 
 /// Orthocenter (weighted circumcenter: equal power distance to the four weighted points) of a
-/// weighted tetrahedron: kernel::orthocenter; infinities for an exactly flat tetrahedron.
+/// weighted tetrahedron, as tetrahedron_circumcenter (power distances, kernel::orthocenter).
 Point3 tetrahedron_orthocenter(const WeightedPoint3& a, const WeightedPoint3& b,
                                const WeightedPoint3& c, const WeightedPoint3& d);
 
