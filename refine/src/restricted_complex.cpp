@@ -194,6 +194,16 @@ void RestrictedComplex::evaluate_facet(Index c, int k, ComplexChanges& changes) 
   f.center = hit->point;
   f.radius2 = squared_distance(f.center, dt_.point(f.v[0])) - dt_.weight(f.v[0]);
   f.patch = hit->patch;
+  {
+    // A dual edge that crosses several interfaces (near a multi-material junction: label 1 to
+    // label 3 through a sliver of label 2) reports the first crossing; with the label-pair patch
+    // convention (pair_patch_id), name the interface the facet actually separates.
+    const int lo = std::min(label_[c], label_[n]), hi = std::max(label_[c], label_[n]);
+    const int hlo = std::min(hit->label_before, hit->label_after),
+              hhi = std::max(hit->label_before, hit->label_after);
+    if ((hlo != lo || hhi != hi) && hit->patch == oracles::pair_patch_id(hlo, hhi))
+      f.patch = oracles::pair_patch_id(lo, hi);
+  }
   f.alive = true;
   facet_of_[4 * std::size_t(c) + k] = id;
   facet_of_[4 * std::size_t(n) + m] = id;

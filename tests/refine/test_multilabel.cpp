@@ -149,6 +149,19 @@ TEST_CASE("multilabel: triple junctions (a split ball with an inner ball) termin
         ++edges[l][{a, b}];
       }
   }
+  // Every boundary triangle's patch names the two labels it separates (a facet whose dual edge
+  // crosses two interfaces near a junction once named the first one).
+  int wrong_patch = 0;
+  for (std::size_t i = 0; i < r.volume.triangles.size(); ++i) {
+    auto t = r.volume.triangles[i];
+    std::sort(t.begin(), t.end());
+    auto ls = sides[t];
+    if (ls.size() == 1) ls.push_back(0);
+    std::sort(ls.begin(), ls.end());
+    const auto pl = oracles::patch_labels(r.volume.triangle_patches[i]);
+    wrong_patch += (pl.first != ls[0] || pl.second != ls[1]);
+  }
+  CHECK(wrong_patch == 0);
   REQUIRE(edges.size() == 3);
   for (const auto& [l, m] : edges) {
     int odd = 0;
