@@ -201,7 +201,8 @@ void RestrictedComplex::evaluate_facet(Index c, int k, ComplexChanges& changes) 
     const int lo = std::min(label_[c], label_[n]), hi = std::max(label_[c], label_[n]);
     const int hlo = std::min(hit->label_before, hit->label_after),
               hhi = std::max(hit->label_before, hit->label_after);
-    if ((hlo != lo || hhi != hi) && hit->patch == oracles::pair_patch_id(hlo, hhi))
+    if (lo < hi && hlo < hhi && (hlo != lo || hhi != hi) && lo >= 0 && hlo >= 0 && hi <= 46340 && hhi <= 46340 &&
+        hit->patch == oracles::pair_patch_id(hlo, hhi))
       f.patch = oracles::pair_patch_id(lo, hi);
   }
   f.alive = true;

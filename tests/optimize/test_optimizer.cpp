@@ -103,6 +103,10 @@ TEST_CASE("optimizer: a two-label image keeps its interface and per-label volume
   const auto v0 = per_label(q0), v1 = per_label(q1);
   REQUIRE(v0.size() == 2);
   REQUIRE(v1.size() == 2);
-  for (const auto& [l, vol] : v0) CHECK(std::abs(v1.at(l) - vol) < 2e-3 * vol);
+  // The interface moves with its vertices and local re-triangulations: 0.2% at size 0.1; the
+  // sanitizer stage's size 0.2 leaves the inner ball (radius 0.4) two elements across, where one
+  // flip moves 1-2% of it.
+  const double tol = small_scale() ? 2e-2 : 2e-3;
+  for (const auto& [l, vol] : v0) CHECK(std::abs(v1.at(l) - vol) < tol * vol);
   CHECK(rep.min_dihedral_after > rep.min_dihedral_before);
 }
