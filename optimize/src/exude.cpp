@@ -20,7 +20,6 @@ PassReport exude(Relocator& r, const ExudeOptions& opt) {
   PassReport rep;
   rep.name = "exude";
   rep.min_dihedral_before = r.global_min_dihedral();
-  rep.stop = "iteration limit";
   r.counters = {};
   const auto& dt = r.triangulation();
   const auto& rc = r.restricted();
@@ -29,51 +28,31 @@ PassReport exude(Relocator& r, const ExudeOptions& opt) {
   std::vector<double> nearest(dt.vertex_capacity(), 0.0);
   for (Index v = 0; v < dt.vertex_capacity(); ++v)
     if (dt.is_vertex(v)) nearest[v] = r.shortest_edge(v);
-  bool out_of_time = false;
-  for (int round = 0; round < opt.max_rounds && !out_of_time; ++round) {
-    const std::vector<Sliver> slivers = collect_slivers(r, opt.bound_deg);
-    if (slivers.empty()) {
-      rep.stop = "done";
-      break;
-    }
-    ++rep.iterations;
-    std::size_t improved = 0;
-    for (const Sliver& s : slivers) {
-      if (opt.max_seconds > 0 && elapsed() > opt.max_seconds) {
-        out_of_time = true;
-        rep.stop = "time limit";
-        break;
-      }
-      if (!sliver_alive(r, s)) continue;
-      Index verts[4];
-      for (int k = 0; k < 4; ++k) verts[k] = dt.vertex(s.cell, k);
-      bool done = false;
-      for (int k = 0; k < 4 && !done; ++k) {
-        const Index v = verts[k];
-        if (rc.vertex_kind(v) == refine::VertexKind::Far) continue;
-        const double n = v < nearest.size() ? nearest[v] : 0.0;
-        if (!(n > 0) || !std::isfinite(n)) continue;
-        const double wmax = opt.alpha * opt.alpha * n * n;
-        const double w0 = dt.weight(v);
-        double best_w = w0, best = -1;
-        for (int i = 1; i <= opt.steps; ++i) {
-          const double w = wmax * double(i) / double(opt.steps);
-          if (w == w0) continue;
-          double m = 0;
-          if (r.try_weight(v, w, {Acceptance::Mode::improve, 0}, /*keep=*/false, &m) && m > best) {
-            best = m;
-            best_w = w;
-          }
+  sliver_rounds(r, opt.bound_deg, opt.max_rounds, opt.max_seconds, t0, [&](const Sliver& s) {
+    Index verts[4];
+    for (int k = 0; k < 4; ++k) verts[k] = dt.vertex(s.cell, k);
+    bool done = false;
+    for (int k = 0; k < 4 && !done; ++k) {
+      const Index v = verts[k];
+      if (rc.vertex_kind(v) == refine::VertexKind::Far) continue;
+      const double n = v < nearest.size() ? nearest[v] : 0.0;
+      if (!(n > 0) || !std::isfinite(n)) continue;
+      const double wmax = opt.alpha * opt.alpha * n * n;
+      const double w0 = dt.weight(v);
+      double best_w = w0, best = -1;
+      for (int i = 1; i <= opt.steps; ++i) {
+        const double w = wmax * double(i) / double(opt.steps);
+        if (w == w0) continue;
+        double m = 0;
+        if (r.try_weight(v, w, {Acceptance::Mode::improve, 0}, /*keep=*/false, &m) && m > best) {
+          best = m;
+          best_w = w;
         }
-        if (best_w != w0) done = r.try_weight(v, best_w, {Acceptance::Mode::improve, 0});
       }
-      if (done) ++improved;
+      if (best_w != w0) done = r.try_weight(v, best_w, {Acceptance::Mode::improve, 0});
     }
-    if (improved == 0 && !out_of_time) {
-      rep.stop = "done";
-      break;
-    }
-  }
+    return done;
+  }, rep);
   rep.min_dihedral_after = r.global_min_dihedral();
   rep.counters = r.counters;
   rep.seconds = elapsed();

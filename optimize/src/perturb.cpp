@@ -67,63 +67,42 @@ PassReport perturb(Relocator& r, const PerturbOptions& opt) {
   PassReport rep;
   rep.name = "perturb";
   rep.min_dihedral_before = r.global_min_dihedral();
-  rep.stop = "iteration limit";
   r.counters = {};
   std::mt19937_64 rng(opt.seed);
   std::normal_distribution<double> gauss(0.0, 1.0);
   const auto& dt = r.triangulation();
   std::vector<Index> star;
-  bool out_of_time = false;
-  for (int round = 0; round < opt.max_rounds && !out_of_time; ++round) {
-    const std::vector<Sliver> slivers = collect_slivers(r, opt.bound_deg);
-    if (slivers.empty()) {
-      rep.stop = "done";
-      break;
-    }
-    ++rep.iterations;
-    std::size_t improved = 0;
-    for (const Sliver& s : slivers) {
-      if (opt.max_seconds > 0 && elapsed() > opt.max_seconds) {
-        out_of_time = true;
-        rep.stop = "time limit";
-        break;
+  sliver_rounds(r, opt.bound_deg, opt.max_rounds, opt.max_seconds, t0, [&](const Sliver& s) {
+    Index verts[4];
+    for (int k = 0; k < 4; ++k) verts[k] = dt.vertex(s.cell, k);
+    bool done = false;
+    for (int k = 0; k < 4 && !done; ++k) {
+      const Index v = verts[k];
+      const VertexRole role = r.role(v);
+      if (role == VertexRole::Fixed || (role == VertexRole::Surface && !opt.move_surface)) continue;
+      const double h = r.shortest_edge(v);
+      if (!(h > 0) || !std::isfinite(h)) continue;
+      dt.incident_cells(v, star);
+      const Point3 p = dt.point(v);
+      // Gradient of the star's smallest dihedral angle, central differences.
+      const double d = 1e-3 * h;
+      Point3 g{0, 0, 0};
+      for (int i = 0; i < 3; ++i) {
+        Point3 e{0, 0, 0};
+        e[std::size_t(i)] = d;
+        const double f = star_min_at(r, star, v, p + e) - star_min_at(r, star, v, p - e);
+        g[std::size_t(i)] = f / (2 * d);
       }
-      if (!sliver_alive(r, s)) continue;
-      Index verts[4];
-      for (int k = 0; k < 4; ++k) verts[k] = dt.vertex(s.cell, k);
-      bool done = false;
-      for (int k = 0; k < 4 && !done; ++k) {
-        const Index v = verts[k];
-        const VertexRole role = r.role(v);
-        if (role == VertexRole::Fixed || (role == VertexRole::Surface && !opt.move_surface)) continue;
-        const double h = r.shortest_edge(v);
-        if (!(h > 0) || !std::isfinite(h)) continue;
-        dt.incident_cells(v, star);
-        const Point3 p = dt.point(v);
-        // Gradient of the star's smallest dihedral angle, central differences.
-        const double d = 1e-3 * h;
-        Point3 g{0, 0, 0};
-        for (int i = 0; i < 3; ++i) {
-          Point3 e{0, 0, 0};
-          (i == 0 ? e.x : i == 1 ? e.y : e.z) = d;
-          const double f = star_min_at(r, star, v, p + e) - star_min_at(r, star, v, p - e);
-          (i == 0 ? g.x : i == 1 ? g.y : g.z) = f / (2 * d);
-        }
-        const double gl = norm(g);
-        if (gl > 0 && std::isfinite(gl)) done = try_direction(r, v, role, (1.0 / gl) * g, h);
-        for (int t = 0; t < opt.random_tries && !done; ++t) {
-          Point3 dir{gauss(rng), gauss(rng), gauss(rng)};
-          const double l = norm(dir);
-          if (l > 0) done = try_direction(r, v, role, (1.0 / l) * dir, h);
-        }
+      const double gl = norm(g);
+      if (gl > 0 && std::isfinite(gl)) done = try_direction(r, v, role, (1.0 / gl) * g, h);
+      for (int t = 0; t < opt.random_tries && !done; ++t) {
+        Point3 dir{gauss(rng), gauss(rng), gauss(rng)};
+        const double l = norm(dir);
+        if (l > 0) done = try_direction(r, v, role, (1.0 / l) * dir, h);
       }
-      if (done) ++improved;
     }
-    if (improved == 0 && !out_of_time) {
-      rep.stop = "done";
-      break;
-    }
-  }
+    return done;
+  }, rep);
   rep.min_dihedral_after = r.global_min_dihedral();
   rep.counters = r.counters;
   rep.seconds = elapsed();

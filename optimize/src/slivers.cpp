@@ -23,4 +23,33 @@ bool sliver_alive(const Relocator& r, const Sliver& s) {
          r.restricted().stamp(s.cell) == s.stamp;
 }
 
+void sliver_rounds(const Relocator& r, double bound_deg, int max_rounds, double max_seconds,
+                   std::chrono::steady_clock::time_point t0,
+                   const std::function<bool(const Sliver&)>& improve, PassReport& rep) {
+  auto elapsed = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  rep.stop = "iteration limit";
+  for (int round = 0; round < max_rounds; ++round) {
+    const std::vector<Sliver> slivers = collect_slivers(r, bound_deg);
+    if (slivers.empty()) {
+      rep.stop = "done";
+      return;
+    }
+    ++rep.iterations;
+    std::size_t improved = 0;
+    for (const Sliver& s : slivers) {
+      if (max_seconds > 0 && elapsed() > max_seconds) {
+        rep.stop = "time limit";
+        return;
+      }
+      if (sliver_alive(r, s) && improve(s)) ++improved;
+    }
+    if (improved == 0) {
+      rep.stop = "done";
+      return;
+    }
+  }
+}
+
 }  // namespace tessera::optimize

@@ -24,6 +24,7 @@ struct MeshComplex::Collector : public delaunay::Triangulation3Observer {
   ComplexChanges sub;
   void begin() {
     ++op;
+    pairs = 0;
     destroyed.clear();
     created.clear();
     pending.clear();
@@ -61,6 +62,7 @@ struct MeshComplex::Collector : public delaunay::Triangulation3Observer {
       if (c >= created_in.size()) created_in.resize(std::max<std::size_t>(c + 1, 2 * created_in.size()), 0);
       created_in[c] = op;
     }
+    ++pairs;
     created.insert(created.end(), cells.begin(), cells.end());
     apply(pending, std::vector<Index>(cells.begin(), cells.end()));
     pending.clear();
@@ -86,7 +88,7 @@ struct MeshComplex::Collector : public delaunay::Triangulation3Observer {
     std::sort(released.begin(), released.end());
     std::sort(created_keys.begin(), created_keys.end());
     ComplexChanges& all = mc.changes_;
-    if (op_had_several_pairs) {
+    if (pairs > 1) {  // one pair: changes_ is exactly that update's
       std::erase_if(all.new_facets, [&](Index id) { return !mc.rc_.facet(id).alive; });
       std::sort(all.new_facets.begin(), all.new_facets.end());
       all.new_facets.erase(std::unique(all.new_facets.begin(), all.new_facets.end()), all.new_facets.end());
@@ -95,7 +97,7 @@ struct MeshComplex::Collector : public delaunay::Triangulation3Observer {
       all.new_cells.erase(std::unique(all.new_cells.begin(), all.new_cells.end()), all.new_cells.end());
     }
   }
-  bool op_had_several_pairs = true;
+  int pairs = 0;  // destroyed/created pairs of the current operation
 };
 
 MeshComplex::MeshComplex(const oracles::Oracle& oracle, delaunay::Triangulation3::Kind kind)
@@ -141,13 +143,11 @@ Index MeshComplex::insert(const Point3& p, Index hint, VertexKind kind,
   // The kind must be known before the complex evaluates the new cells, i.e. inside the
   // insertion: give it to the vertex slot the insertion will use.
   collector_->begin();
-  collector_->op_had_several_pairs = false;  // one pair: changes_ is exactly the update's
   rc_.set_vertex_kind(dt_.vertex_capacity(), kind);
   delaunay::InsertOutcome out = delaunay::InsertOutcome::inserted;
   const Index v = dt_.insert(p, hint, &out);
   if (outcome) *outcome = out;
   collector_->finish();
-  collector_->op_had_several_pairs = true;
   if (out != delaunay::InsertOutcome::inserted) return NONE;
   TESSERA_ASSERT_MSG(rc_.vertex_kind(v) == kind, "MeshComplex: vertex slot not the expected one");
   return v;

@@ -5,7 +5,9 @@
 /// angle is below a bound, worst first, each with the creation stamp that tells whether it
 /// still exists when its turn comes.
 
+#include <chrono>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "tessera/optimize/relocation.h"
@@ -24,5 +26,14 @@ std::vector<Sliver> collect_slivers(const Relocator& r, double bound_deg);
 
 /// True when the sliver's cell is still the one listed (alive, same stamp).
 bool sliver_alive(const Relocator& r, const Sliver& s);
+
+/// The rounds shared by perturbation and exudation: up to `max_rounds` sweeps over the slivers
+/// below `bound_deg` (worst first), calling `improve` on every sliver still alive. Stops with
+/// rep.stop = "done" when no sliver is left or a round improved none, "time limit" once
+/// `max_seconds` (> 0) have passed since `t0`, else "iteration limit"; counts rounds in
+/// rep.iterations.
+void sliver_rounds(const Relocator& r, double bound_deg, int max_rounds, double max_seconds,
+                   std::chrono::steady_clock::time_point t0,
+                   const std::function<bool(const Sliver&)>& improve, PassReport& rep);
 
 }  // namespace tessera::optimize
