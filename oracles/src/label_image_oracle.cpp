@@ -222,12 +222,26 @@ std::size_t LabelImageOracle::walk(const Point3& a, const Point3& b, Intersectio
     return int(image_.at(std::size_t(v[0]), std::size_t(v[1]), std::size_t(v[2])));
   };
   std::size_t found = 0;
-  // Records a crossing; true when the walk must stop.
+  // The voxel faces crossed at the current step: axis i crossed at voxel coordinate face_u[i].
+  bool crossed[3] = {false, false, false};
+  double face_u[3] = {0, 0, 0};
+  // Records a crossing; true when the walk must stop. Coordinates known exactly are taken
+  // exactly (rounded once): the one of each voxel face crossed, and those the segment keeps
+  // constant. a + t (b - a) alone puts boundary samples one ulp off the voxel faces, whose planar
+  // patches then refine into ever smaller facets (see SurfaceOracle's crossing_point).
   auto record = [&](double t, int before, int after) {
     if (found < capacity) {
       Intersection& r = out[found];
       r.t = t;
       r.point = t == 1.0 ? b : a + t * (b - a);
+      if (t > 0.0 && t < 1.0)
+        for (std::size_t k = 0; k < 3; ++k) {
+          if (a[k] == b[k])
+            r.point[k] = a[k];
+          else if (crossed[k])
+            r.point[k] = std::clamp(image_.origin[k] + (face_u[k] - 0.5) * image_.spacing[k],
+                                    std::min(a[k], b[k]), std::max(a[k], b[k]));
+        }
       r.patch = pair_patch_id(before, after);
       r.label_before = before;
       r.label_after = after;
@@ -251,12 +265,15 @@ std::size_t LabelImageOracle::walk(const Point3& a, const Point3& b, Intersectio
       return found;
     }
     bool out_of_image = false;
-    for (std::size_t i = 0; i < 3; ++i)
-      if (tmax[i] == t) {  // every tied axis at once (edge / corner crossing)
+    for (std::size_t i = 0; i < 3; ++i) {
+      crossed[i] = tmax[i] == t;
+      if (crossed[i]) {  // every tied axis at once (edge / corner crossing)
+        face_u[i] = double(step[i] > 0 ? v[i] + 1 : v[i]);
         v[i] += step[i];
         tmax[i] += tdelta[i];
         if (v[i] < 0 || v[i] >= long(image_.dims[i])) out_of_image = true;
       }
+    }
     if (out_of_image) {
       if (current != 0) record(std::min(t, 1.0), current, 0);
       return found;

@@ -48,6 +48,61 @@ struct HalfEdge {
   bool forward;  // runs lo -> hi in its triangle
 };
 
+
+// The crossing of segment ab at parameter t with the surface feature it goes through: the
+// triangle (n = 3), an edge (n = 2) or a vertex (n = 1, the crossing is that vertex). A
+// coordinate that the segment keeps constant (a_k == b_k), or that every point of the feature
+// shares (an axis-aligned face or edge), is taken exactly; the others are a + t (b - a), kept in
+// the segment's box. a + t (b - a) alone rounds a point of the face z = 0.5 to
+// 0.49999999999999994 and a point of an edge off the edge: samples one ulp inside a planar face
+// or beside a sharp edge made the restricted Delaunay triangulation of an axis-aligned cube
+// collapse into ever smaller facets (runaway refinement on some of its faces and edges).
+Point3 crossing_point(const Point3& a, const Point3& b, double t, const Point3* const* f, int n) {
+  if (t <= 0.0) return a;
+  if (t >= 1.0) return b;
+  if (n == 1) return *f[0];
+  Point3 x;
+  for (std::size_t k = 0; k < 3; ++k) {
+    bool shared = n > 0;
+    for (int i = 1; i < n; ++i) shared = shared && (*f[i])[k] == (*f[0])[k];
+    if (a[k] == b[k]) {
+      x[k] = a[k];
+    } else if (shared) {
+      x[k] = (*f[0])[k];
+    } else {
+      x[k] = std::clamp(a[k] + t * (b[k] - a[k]), std::min(a[k], b[k]), std::max(a[k], b[k]));
+    }
+  }
+  return x;
+}
+
+// The feature of triangle pqr that segment ab (not in its plane, meeting it) goes through,
+// decided exactly: its vertices are written to f, their number returned (3: the open triangle).
+int contact_feature(const Point3& a, const Point3& b, const Point3& p, const Point3& q,
+                    const Point3& r, const Point3** f) {
+  const Point3* v[3] = {&p, &q, &r};
+  int zeros = 0, last = -1;
+  for (int k = 0; k < 3; ++k)
+    if (orient3d(a, b, *v[k], *v[(k + 1) % 3]) == Sign::ZERO) ++zeros, last = k;
+  if (zeros == 0) {
+    f[0] = &p, f[1] = &q, f[2] = &r;
+    return 3;
+  }
+  if (zeros == 1) {
+    f[0] = v[last], f[1] = v[(last + 1) % 3];
+    return 2;
+  }
+  // Two edges through the contact: their common vertex (edges k, k+1 share vertex k+1).
+  for (int k = 0; k < 3; ++k)
+    if (orient3d(a, b, *v[k], *v[(k + 1) % 3]) == Sign::ZERO &&
+        orient3d(a, b, *v[(k + 1) % 3], *v[(k + 2) % 3]) == Sign::ZERO) {
+      f[0] = v[(k + 1) % 3];
+      return 1;
+    }
+  f[0] = &p, f[1] = &q, f[2] = &r;
+  return 3;
+}
+
 }  // namespace
 
 SurfaceOracle::SurfaceOracle(TriangleSurface surface, const SurfaceOptions& options)
@@ -375,7 +430,13 @@ std::optional<Intersection> SurfaceOracle::intersect(const Point3& a, const Poin
   if (best_tri == NONE) return std::nullopt;
   Intersection r;
   r.t = best;
-  r.point = best == 1.0 ? b : a + best * d;
+  {
+    const Point3* f[3];
+    const int n = best > 0.0 && best < 1.0
+                      ? contact_feature(a, b, V[T[best_tri][0]], V[T[best_tri][1]], V[T[best_tri][2]], f)
+                      : 0;
+    r.point = crossing_point(a, b, best, f, n);
+  }
   r.primitive = best_tri;
   r.patch = surface_.patches.empty() ? component_[best_tri] : surface_.patches[best_tri];
   r.label_before = winding(a);
@@ -455,8 +516,21 @@ std::size_t SurfaceOracle::intersect_all(const Point3& a, const Point3& b, Inter
   for (std::size_t k = 0; k < written; ++k) {
     Intersection& r = out[k];
     r.t = hits[k].t;
-    r.point = r.t == 1.0 ? b : a + r.t * d;
     r.primitive = hits[k].tri;
+    {
+      const Hit& h = hits[k];
+      const Point3* f[3];
+      int nf = 0;
+      if (h.k2 == NONE) {  // a proper crossing of triangle h.tri
+        for (int i = 0; i < 3; ++i) f[i] = &V[T[h.tri][i]];
+        nf = 3;
+      } else if (h.k1 != NONE) {  // through edge (k1, k2), or vertex k1 == k2
+        f[0] = &V[h.k1];
+        f[1] = &V[h.k2];
+        nf = h.k1 == h.k2 ? 1 : 2;
+      }
+      r.point = crossing_point(a, b, r.t, f, nf);
+    }
     r.patch = surface_.patches.empty() ? component_[r.primitive] : surface_.patches[r.primitive];
     r.label_before = before;
     const double next = k + 1 < n ? hits[k + 1].t : 1.0;

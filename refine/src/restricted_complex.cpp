@@ -7,6 +7,7 @@
 
 #include "tessera/common/error.h"
 #include "tessera/kernel/constructions.h"
+#include "tessera/kernel/predicates.h"
 #include "tessera/delaunay/triangulation3.h"
 
 namespace tessera::refine {
@@ -23,14 +24,32 @@ namespace tessera::refine {
 // the meshing time of labeled images, whose grid-aligned samples make many flat-ish cells.
 // An accuracy switch between two constructions, not a combinatorial decision.
 namespace {
+// Constructions of the complex are evaluated in long double (64-bit significands on x86-64, or
+// double where long double is double) and rounded once: when the exact center is a double (a
+// facet of an axis-aligned face, a right triangle whose center is the midpoint of an edge of the
+// domain), it comes out exactly, and the point the refiner inserts lies exactly on the face or
+// the edge. Centers one ulp off a planar face or a sharp edge of an axis-aligned cube made its
+// restricted Delaunay triangulation collapse into ever smaller facets.
+using Real = long double;
+struct PointR {
+  Real x, y, z;
+};
+PointR sub(const Point3& a, const Point3& b) { return {Real(a.x) - b.x, Real(a.y) - b.y, Real(a.z) - b.z}; }
+PointR crs(const PointR& u, const PointR& v) {
+  return {u.y * v.z - u.z * v.y, u.z * v.x - u.x * v.z, u.x * v.y - u.y * v.x};
+}
+Real dt3(const PointR& u, const PointR& v) { return u.x * v.x + u.y * v.y + u.z * v.z; }
+
 Point3 cramer_center(const Point3& a, const Point3& b, const Point3& c, const Point3& d, double wa,
                      double wb, double wc, double wd) {
-  const Point3 ba = b - a, ca = c - a, da = d - a;
-  const double lb = squared_norm(ba) - wb + wa, lc = squared_norm(ca) - wc + wa,
-               ld = squared_norm(da) - wd + wa;
-  const Point3 cxd = cross(ca, da), dxb = cross(da, ba), bxc = cross(ba, ca);
-  const double det = dot(ba, cxd);
-  return a + (0.5 / det) * (lb * cxd + lc * dxb + ld * bxc);
+  const PointR ba = sub(b, a), ca = sub(c, a), da = sub(d, a);
+  const Real lb = dt3(ba, ba) - wb + wa, lc = dt3(ca, ca) - wc + wa, ld = dt3(da, da) - wd + wa;
+  const PointR cxd = crs(ca, da), dxb = crs(da, ba), bxc = crs(ba, ca);
+  const Real det = dt3(ba, cxd);
+  const Real s = Real(0.5) / det;
+  return {double(a.x + s * (lb * cxd.x + lc * dxb.x + ld * bxc.x)),
+          double(a.y + s * (lb * cxd.y + lc * dxb.y + ld * bxc.y)),
+          double(a.z + s * (lb * cxd.z + lc * dxb.z + ld * bxc.z))};
 }
 
 bool equidistant(const Point3& x, const Point3& a, const Point3& b, const Point3& c, const Point3& d,
@@ -44,16 +63,53 @@ bool equidistant(const Point3& x, const Point3& a, const Point3& b, const Point3
 }
 }  // namespace
 
+namespace {
+// The Voronoi vertex of an exactly flat cell. Under symbolic perturbation a Delaunay (regular)
+// triangulation contains a flat cell only when its four vertices are coplanar and cocircular
+// (orthocircular): the lifted points span a 2-plane, which only the perturbation makes a simplex.
+// The unperturbed Voronoi diagram then has no vertex for it: the cell's four facets all lie in
+// one plane and share the circle's center m, and the Voronoi edge dual to the cocircular polygon
+// is the segment of the normal line through m between the centers of the cells above and below.
+// The flat cell's vertex is put at m, which splits that edge into the duals of the upper and the
+// lower facet pairs: a surface through m (a planar face sampled on a lattice) is then crossed by
+// exactly one of the two diagonals' facet pairs, and a flat cell inside a region gets the region's
+// label; before, it had no center and was labelled outside (a hole in its region). A defensive
+// path: the perturbed triangulations of integer grids and of planar samples have not produced
+// such a cell in our tests (tests/refine/test_restricted_complex.cpp counts them). The circle is
+// the one of the largest face (never a collinear triple), computed robustly.
+template <class Face>
+Point3 flat_cell_center(const Point3& a, const Point3& b, const Point3& c, const Point3& d,
+                        Face face) {
+  const Point3* p[4] = {&a, &b, &c, &d};
+  int best = 0;
+  double area = -1;
+  for (int k = 0; k < 4; ++k) {
+    const Point3 &u = *p[(k + 1) % 4], &v = *p[(k + 2) % 4], &w = *p[(k + 3) % 4];
+    const double s = squared_norm(cross(v - u, w - u));
+    if (s > area) area = s, best = k;
+  }
+  return face((best + 1) % 4, (best + 2) % 4, (best + 3) % 4);
+}
+
+Point3 no_center() {
+  const double inf = std::numeric_limits<double>::infinity();
+  return {inf, inf, inf};
+}
+}  // namespace
+
 Point3 tetrahedron_circumcenter(const Point3& a, const Point3& b, const Point3& c, const Point3& d) {
   const Point3 x = cramer_center(a, b, c, d, 0, 0, 0, 0);
   if (equidistant(x, a, b, c, d, 0, 0, 0, 0)) return x;
   try {
+    if (kernel::orient3d(a, b, c, d) == Sign::ZERO) {
+      const Point3* p[4] = {&a, &b, &c, &d};
+      return flat_cell_center(a, b, c, d, [&](int i, int j, int k) {
+        return kernel::circumcenter(*p[i], *p[j], *p[k]);
+      });
+    }
     return kernel::circumcenter(a, b, c, d);
   } catch (const InvalidInput&) {
-    // Exactly flat (possible under symbolic perturbation: four coplanar cocircular vertices) or
-    // out of the double range: no center.
-    const double inf = std::numeric_limits<double>::infinity();
-    return {inf, inf, inf};
+    return no_center();  // out of the double range
   }
 }
 
@@ -62,19 +118,42 @@ Point3 tetrahedron_orthocenter(const WeightedPoint3& a, const WeightedPoint3& b,
   const Point3 x = cramer_center(a.p, b.p, c.p, d.p, a.w, b.w, c.w, d.w);
   if (equidistant(x, a.p, b.p, c.p, d.p, a.w, b.w, c.w, d.w)) return x;
   try {
+    if (kernel::orient3d(a.p, b.p, c.p, d.p) == Sign::ZERO) {
+      const WeightedPoint3* p[4] = {&a, &b, &c, &d};
+      return flat_cell_center(a.p, b.p, c.p, d.p, [&](int i, int j, int k) {
+        return kernel::orthosphere(*p[i], *p[j], *p[k]).center;
+      });
+    }
     return kernel::orthocenter(a, b, c, d);
   } catch (const InvalidInput&) {
-    const double inf = std::numeric_limits<double>::infinity();
-    return {inf, inf, inf};
+    return no_center();
   }
 }
 
 Point3 triangle_circumcenter(const Point3& a, const Point3& b, const Point3& c) {
-  const Point3 ba = b - a, ca = c - a;
-  const Point3 n = cross(ba, ca);
-  const double s = 0.5 / squared_norm(n);
-  return a + s * (squared_norm(ba) * cross(ca, n) + squared_norm(ca) * cross(n, ba));
+  const PointR ba = sub(b, a), ca = sub(c, a);
+  const PointR n = crs(ba, ca);
+  const Real s = Real(0.5) / dt3(n, n);
+  const Real lb = dt3(ba, ba), lc = dt3(ca, ca);
+  const PointR u = crs(ca, n), v = crs(n, ba);
+  return {double(a.x + s * (lb * u.x + lc * v.x)), double(a.y + s * (lb * u.y + lc * v.y)),
+          double(a.z + s * (lb * u.z + lc * v.z))};
 }
+
+namespace {
+// The center of the facet's circle, for its Voronoi line: triangle_circumcenter when it is
+// equidistant from the three vertices to 1e-9 of the squared radius, else the kernel's robust
+// construction (a needle triangle).
+Point3 facet_circumcenter(const Point3& p, const Point3& q, const Point3& r) {
+  const Point3 x = triangle_circumcenter(p, q, r);
+  if (is_finite(x)) {
+    const double dp = squared_distance(x, p), dq = squared_distance(x, q), dr = squared_distance(x, r);
+    const double tol = 1e-9 * dp;
+    if (std::abs(dq - dp) <= tol && std::abs(dr - dp) <= tol) return x;
+  }
+  return kernel::circumcenter(p, q, r);
+}
+}  // namespace
 
 // ---- the complex ----------------------------------------------------------------------------------
 
@@ -165,7 +244,7 @@ void RestrictedComplex::evaluate_facet(Index c, int k, ComplexChanges& changes) 
   // is ill-conditioned (slivers, cells reaching the far points).
   const Point3 tc = weighted_ ? kernel::orthosphere({p, dt_.weight(fv[0])}, {q, dt_.weight(fv[1])},
                                                      {r, dt_.weight(fv[2])}).center
-                              : kernel::circumcenter(p, q, r);
+                              : facet_circumcenter(p, q, r);
   const Point3 nrm = cross(q - p, r - p);
   const double inv = 1.0 / squared_norm(nrm);
   const Point3& ca = from_c ? ball_[c].center : ball_[n].center;

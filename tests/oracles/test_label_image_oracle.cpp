@@ -325,3 +325,40 @@ TEST_CASE("label_image_oracle: trilinear crossings are bipolar-safe and initial 
   }
   CHECK(not_on == 0);
 }
+
+// Caught with the axis-aligned cube of the surface oracle (same defect): a + t (b - a) puts a
+// crossing one ulp off the voxel face; the face's coordinate must come out exactly.
+TEST_CASE("label_image_oracle: a nearest-label crossing lies exactly on the voxel face") {
+  LabelImage im;
+  im.dims = {16, 16, 16};
+  im.spacing = {0.125, 0.125, 0.125};  // voxel faces at multiples of 1/8: doubles
+  im.origin = {-1 + 0.0625, -1 + 0.0625, -1 + 0.0625};
+  im.labels.resize(16 * 16 * 16);
+  for (std::size_t k = 0; k < 16; ++k)
+    for (std::size_t j = 0; j < 16; ++j)
+      for (std::size_t i = 0; i < 16; ++i) {
+        const Point3 c{im.origin[0] + double(i) * 0.125, im.origin[1] + double(j) * 0.125,
+                       im.origin[2] + double(k) * 0.125};
+        im.labels[i + 16 * (j + 16 * k)] = norm(c) < 0.7 ? 1 : 0;
+      }
+  const LabelImageOracle o(im);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1, 1);
+  int hits = 0;
+  for (int n = 0; n < 2000; ++n) {
+    const Point3 a{0.01 * u(rng), 0.01 * u(rng), 0.01 * u(rng)};
+    Point3 d{u(rng), u(rng), u(rng)};
+    if (norm(d) < 0.1) continue;
+    const Point3 b = a + (1.2 / norm(d)) * d;
+    const auto x = o.intersect(a, b);
+    REQUIRE(x.has_value());
+    int on_face = 0;
+    for (std::size_t i = 0; i < 3; ++i) {
+      const double s = x->point[i] * 8.0;
+      on_face += s == std::floor(s);
+    }
+    CHECK(on_face >= 1);
+    ++hits;
+  }
+  CHECK(hits > 1900);
+}

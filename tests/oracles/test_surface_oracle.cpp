@@ -407,3 +407,50 @@ TEST_CASE("surface_oracle: intersect_all counts each contact once, also at edges
   CHECK(on.intersect_all({-3, 0.1, 0.2}, {3, 0.1, 0.2}, x, 1) == 4);
   CHECK(x[0].point.x == doctest::Approx(-2.0));
 }
+
+// Caught on an axis-aligned cube: a + t (b - a) put refinement points one ulp inside its faces
+// and beside its edges, and the restricted Delaunay triangulation collapsed into ever smaller
+// facets. Coordinates that the face, the edge or the segment fix must come out exactly.
+TEST_CASE("surface_oracle: crossings keep the coordinates an axis-aligned face or edge fixes") {
+  TriangleSurface s;
+  add_cube(s, {0, 0, 0}, 0.5);  // the faces x, y, z = +-0.5: 0.5 is a double
+  const SurfaceOracle o(s);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-0.45, 0.45), w(0.6, 1.7);
+  int faces = 0, edges = 0;
+  for (int n = 0; n < 3000; ++n) {
+    // From inside to a random point outside across face k (slanted: no coordinate constant).
+    const int k = n % 3;
+    const double sgn = (n / 3) % 2 ? 1.0 : -1.0;
+    Point3 a{u(rng), u(rng), u(rng)}, b{u(rng) * 2, u(rng) * 2, u(rng) * 2};
+    b[std::size_t(k)] = sgn * w(rng);
+    const auto x = o.intersect(a, b);
+    REQUIRE(x.has_value());
+    std::vector<Intersection> all(8);
+    const std::size_t m = o.intersect_all(a, b, all.data(), all.size());
+    REQUIRE(m >= 1);
+    for (const Point3& p : {x->point, all[0].point}) {
+      int on = 0;
+      for (std::size_t i = 0; i < 3; ++i) on += std::abs(p[i]) == 0.5;
+      CHECK(on >= 1);  // exactly on a face plane
+      CHECK(std::max({std::abs(p.x), std::abs(p.y), std::abs(p.z)}) == 0.5);
+    }
+    ++faces;
+  }
+  // Through the edge y = z = 0.5 (the segment crosses the edge line: dyadic endpoints chosen so
+  // that the crossing is on it), from inside: the crossing is exactly on the edge.
+  for (int n = 0; n < 200; ++n) {
+    const double x0 = std::ldexp(double(int(rng() % 512)) - 256, -10);
+    const double t = std::ldexp(double(1 + rng() % 15), -4);  // the edge at parameter t
+    const Point3 e{x0, 0.5, 0.5}, dir{std::ldexp(double(int(rng() % 64)) - 32, -8), 0.25, 0.25};
+    const Point3 a = e - t * dir, b = e + (1 - t) * dir;
+    if (std::max({std::abs(a.x), std::abs(a.y), std::abs(a.z)}) >= 0.5) continue;
+    const auto x = o.intersect(a, b);
+    REQUIRE(x.has_value());
+    CHECK(x->point.y == 0.5);
+    CHECK(x->point.z == 0.5);
+    ++edges;
+  }
+  CHECK(faces == 3000);
+  CHECK(edges > 100);
+}

@@ -2,6 +2,8 @@
 // Regression fixtures of the mesher, each named after what broke.
 #include <doctest/doctest.h>
 
+#include <cmath>
+
 #include "tessera/oracles/surface_oracle.h"
 #include "tessera/refine/mesher.h"
 
@@ -64,4 +66,54 @@ TEST_CASE("mesher regressions: axis-aligned cube (boundary points, flat cells)")
   CHECK(v.complex_valid);
   CHECK(v.surface_stats.euler_characteristic == 2);
   CHECK(v.volume_measure == doctest::Approx(1.0).epsilon(0.01));
+}
+
+// Caught on the same cube at facet sizes 0.05 and 0.04 (0.1 and 0.2 were fine): samples one ulp
+// inside its faces and beside its edges (a + t (b - a) in the oracle, facet and cell centers
+// rounded off the exact double) made the restricted Delaunay triangulation collapse into facets
+// of radius 1e-16: 10^4 vertices and a non-manifold surface reported done at 0.05 surface-only,
+// 1.2 M vertices in the time budget for the volume. Now: the expected sample (about
+// area / (s^2 sqrt 3 / 4 ... ) vertices), manifold, and the volume of the cube.
+TEST_CASE("mesher regression: axis_aligned_cube_ulp_off_face_samples") {
+  TriangleSurface cube;
+  for (int i = 0; i < 8; ++i)
+    cube.vertices.push_back({(i & 1) ? 0.5 : -0.5, (i & 2) ? 0.5 : -0.5, (i & 4) ? 0.5 : -0.5});
+  cube.triangles = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+                    {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+  const oracles::SurfaceOracle oracle(cube);
+  for (const double s : {0.05, 0.04}) {
+    CAPTURE(s);
+    refine::MeshOptions opt;
+    opt.facet.size = s;
+    opt.facet.distance = s / 10;
+    opt.surface_only = true;
+    opt.budget.max_seconds = 60;
+    opt.budget.max_vertices = 20000;
+    const auto r = refine::mesh_domain(oracle, opt);
+    CHECK(r.status == refine::MeshStatus::Done);
+    CHECK(r.surface_stats.manifold);
+    CHECK(r.surface_stats.watertight);
+    CHECK(r.surface_stats.euler_characteristic == 2);
+    CHECK(r.surface_stats.min_facet_angle_deg >= 30.0 - 1e-9);
+    // Facets of circumradius <= s on area 6: at least 6 / (3 sqrt3 / 4 s^2) triangles, and a
+    // few times that with the size criterion's grid-like sampling; not 10^4 vertices.
+    const double lower = 6.0 / (3 * std::sqrt(3.0) / 4 * s * s) / 2;
+    CHECK(double(r.surface.vertices.size()) > lower);
+    CHECK(double(r.surface.vertices.size()) < 8 * lower);
+  }
+  refine::MeshOptions opt;
+  opt.facet.size = 0.05;
+  opt.facet.distance = 0.005;
+  opt.cell.size = 0.05;
+  opt.validate = true;
+  opt.budget.max_seconds = 60;
+  opt.budget.max_vertices = 100000;
+  const auto v = refine::mesh_domain(oracle, opt);
+  CHECK(v.status == refine::MeshStatus::Done);
+  CHECK(v.triangulation_valid);
+  CHECK(v.complex_valid);
+  CHECK(v.surface_stats.manifold);
+  CHECK(v.surface_stats.euler_characteristic == 2);
+  CHECK(v.missed_crossings == 0);
+  CHECK(v.volume_measure == doctest::Approx(1.0).epsilon(1e-9));
 }

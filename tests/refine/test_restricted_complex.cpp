@@ -9,6 +9,7 @@
 #include <span>
 
 #include "tessera/delaunay/triangulation3.h"
+#include "tessera/kernel/predicates.h"
 #include "tessera/oracles/implicit_oracle.h"
 #include "tessera/refine/restricted_complex.h"
 
@@ -109,4 +110,45 @@ TEST_CASE("restricted_complex: vertex links of a refined sphere are disks") {
   }
   CHECK(with_facets > 1500);
   CHECK(bad == 0);
+}
+
+// An exactly flat cell (four coplanar cocircular vertices, admitted by symbolic perturbation)
+// has no circumcenter; its degenerate Voronoi vertex is taken where the normal line through the
+// circle's center meets their plane. It used to be "no center" (infinite): labelled outside,
+// a hole in every region such a cell lies in.
+TEST_CASE("restricted_complex: an exactly flat cell's center is the center of its circle") {
+  const Point3 c = refine::tetrahedron_circumcenter({0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0});
+  CHECK(c == Point3{0.5, 0.5, 0});
+  const Point3 w = refine::tetrahedron_orthocenter({{0, 0, 0}, 0.25}, {{1, 0, 0}, 0.25},
+                                                   {{0, 1, 0}, 0.25}, {{1, 1, 0}, 0.25});
+  CHECK(w == Point3{0.5, 0.5, 0});
+  // A tilted square: the center of its circle, equidistant from the four vertices.
+  const Point3 a{0.1, 0.2, 0.3}, b{1.1, 0.2, 0.3}, d{0.1, 1.2, 1.3}, e{1.1, 1.2, 1.3};
+  const Point3 t = refine::tetrahedron_circumcenter(a, b, d, e);
+  REQUIRE(is_finite(t));
+  for (const Point3& p : {b, d, e})
+    CHECK(squared_distance(t, p) == doctest::Approx(squared_distance(t, a)).epsilon(1e-12));
+  CHECK(std::abs(dot(t - a, cross(b - a, d - a))) < 1e-12);  // in their plane
+
+  // The Delaunay triangulation of an integer grid (every unit square cocircular): every finite
+  // cell gets a finite center equidistant from its four vertices.
+  std::vector<Point3> pts;
+  for (int i = 0; i < 5; ++i)
+    for (int j = 0; j < 5; ++j)
+      for (int k = 0; k < 5; ++k) pts.push_back({double(i), double(j), double(k)});
+  delaunay::Triangulation3 dt;
+  dt.insert(pts);
+  std::size_t cells = 0, flat = 0;
+  dt.for_each_finite_cell([&](Index cell) {
+    Point3 v[4];
+    for (int k = 0; k < 4; ++k) v[k] = dt.point(dt.vertex(cell, k));
+    if (kernel::orient3d(v[0], v[1], v[2], v[3]) == Sign::ZERO) ++flat;
+    const Point3 x = refine::tetrahedron_circumcenter(v[0], v[1], v[2], v[3]);
+    REQUIRE(is_finite(x));
+    for (int k = 1; k < 4; ++k)
+      CHECK(squared_distance(x, v[k]) == doctest::Approx(squared_distance(x, v[0])).epsilon(1e-12));
+    ++cells;
+  });
+  CHECK(cells > 0);
+  MESSAGE("grid 5^3: " << cells << " finite cells, " << flat << " flat");
 }

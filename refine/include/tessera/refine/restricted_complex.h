@@ -169,7 +169,9 @@ class RestrictedComplex {
 
 /// Circumcenter of the tetrahedron a, b, c, d: Cramer's rule when its result is equidistant
 /// from the vertices to 1e-6 of the squared radius, else kernel::circumcenter (correctly
-/// rounded); not finite (infinities) for an exactly flat tetrahedron.
+/// rounded). An exactly flat tetrahedron (four cocircular coplanar vertices, which symbolic
+/// perturbation admits) gets the center of their circle: the point where its degenerate Voronoi
+/// vertex meets their plane. Not finite (infinities) only out of the double range.
 Point3 tetrahedron_circumcenter(const Point3& a, const Point3& b, const Point3& c, const Point3& d);
 
 /// Orthocenter (weighted circumcenter: equal power distance to the four weighted points) of a
@@ -177,7 +179,8 @@ Point3 tetrahedron_circumcenter(const Point3& a, const Point3& b, const Point3& 
 Point3 tetrahedron_orthocenter(const WeightedPoint3& a, const WeightedPoint3& b,
                                const WeightedPoint3& c, const WeightedPoint3& d);
 
-/// Circumcenter of the triangle a, b, c in double precision.
+/// Circumcenter of the triangle a, b, c, evaluated in long double and rounded once (exact when
+/// the exact center is a double and the triangle is well shaped).
 Point3 triangle_circumcenter(const Point3& a, const Point3& b, const Point3& c);
 
 }  // namespace tessera::refine
