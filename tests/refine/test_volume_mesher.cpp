@@ -15,6 +15,7 @@
 
 #include "tessera/kernel/predicates.h"
 #include "tessera/oracles/implicit_oracle.h"
+#include "tessera/oracles/surface_oracle.h"
 #include "tessera/refine/mesher.h"
 #include "tessera/refine/restricted_complex.h"
 
@@ -172,4 +173,56 @@ TEST_CASE("volume_mesher: results do not depend on scale and position") {
     volumes.push_back(r.volume_measure / (s * s * s));
   }
   for (double v : volumes) CHECK(v == doctest::Approx(4.0 * M_PI / 3.0).epsilon(0.03));
+}
+
+// Planar faces and sharp (also reflex) edges without feature protection: a box with non-dyadic
+// coordinates and an L-shaped prism. Before refinement points were kept exactly on axis-aligned
+// faces and edges (see the cube fixture in test_mesher_regressions.cpp), such domains collapsed
+// into ulp-sized facets.
+TEST_CASE("volume_mesher: axis-aligned polyhedra (non-dyadic box, L-shaped prism)") {
+  auto prism = [](const std::vector<std::array<double, 2>>& poly, const std::vector<Tri>& cap,
+                  double z0, double z1) {
+    TriangleSurface s;
+    const Index n = Index(poly.size());
+    for (double z : {z0, z1})
+      for (const auto& p : poly) s.vertices.push_back({p[0], p[1], z});
+    for (const Tri& t : cap) {
+      s.triangles.push_back({t[0], t[2], t[1]});
+      s.triangles.push_back({t[0] + n, t[1] + n, t[2] + n});
+    }
+    for (Index i = 0; i < n; ++i) {
+      const Index j = (i + 1) % n;
+      s.triangles.push_back({i, j, j + n});
+      s.triangles.push_back({i, j + n, i + n});
+    }
+    return s;
+  };
+  struct Case {
+    const char* name;
+    TriangleSurface surface;
+    double volume, area;
+  };
+  const std::vector<Case> cases = {
+      {"box", prism({{-0.33, -0.71}, {0.9, -0.71}, {0.9, 0.43}, {-0.33, 0.43}}, {{0, 1, 2}, {0, 2, 3}},
+                    -0.2, 0.61),
+       1.23 * 1.14 * 0.81, 2 * (1.23 * 1.14 + 1.23 * 0.81 + 1.14 * 0.81)},
+      {"L prism",
+       prism({{-0.5, -0.5}, {0.5, -0.5}, {0.5, -0.1}, {-0.1, -0.1}, {-0.1, 0.5}, {-0.5, 0.5}},
+             {{0, 1, 2}, {0, 2, 3}, {0, 3, 5}, {3, 4, 5}}, -0.3, 0.3),
+       0.64 * 0.6, 2 * 0.64 + 4.0 * 0.6},  // perimeter 4, height 0.6
+  };
+  for (const Case& c : cases) {
+    CAPTURE(c.name);
+    const oracles::SurfaceOracle oracle(c.surface);
+    refine::MeshOptions opt = volume_options(0.05 * scale());
+    opt.budget.max_seconds = 60;
+    const auto r = refine::mesh_domain(oracle, opt);
+    check_volume_mesh(r, opt);
+    CHECK(r.surface_stats.euler_characteristic == 2);
+    CHECK(r.surface_stats.components == 1);
+    // The restricted surface cuts the sharp edges: the volume is a little smaller, within
+    // area x facet distance / 2.
+    CHECK(r.volume_measure <= c.volume + 1e-12);
+    CHECK(r.volume_measure >= c.volume - c.area * opt.facet.distance / 2);
+  }
 }
