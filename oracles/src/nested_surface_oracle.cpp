@@ -156,6 +156,13 @@ int NestedSurfaceOracle::label(const Point3& p) const {
   return label_walk(p, inside, known);
 }
 
+int NestedSurfaceOracle::label_near(const Point3& p, const Point3& q, int label_q) const {
+  if (!is_finite(q)) return label(p);
+  for (const SurfaceOracle& s : s_)
+    if (s.segment_meets_surface(q, p)) return label(p);
+  return label_q;
+}
+
 std::optional<Intersection> NestedSurfaceOracle::intersect(const Point3& a, const Point3& b) const {
   std::optional<Intersection> best;
   int best_surface = -1;

@@ -394,13 +394,72 @@ int SurfaceOracle::winding(const Point3& p) const {
 
 int SurfaceOracle::label(const Point3& p) const { return winding(p); }
 
+bool SurfaceOracle::segment_meets_surface(const Point3& a, const Point3& b) const {
+  const auto& V = surface_.vertices;
+  const auto& T = surface_.triangles;
+  bool meets = false;
+  double tmax = 1.0;
+  tree_.query_segment(a, b, tmax, [&](Index t) {
+    meets = segment_triangle(a, b, V[T[t][0]], V[T[t][1]], V[T[t][2]]) != SegmentTriangle::Disjoint;
+    return !meets;
+  });
+  return meets;
+}
+
+int SurfaceOracle::label_near(const Point3& p, const Point3& q, int label_q) const {
+  for (std::size_t i = 0; i < 3; ++i)
+    if (p[i] < box_.lo[i] || p[i] > box_.hi[i]) return 0;
+  if (!is_finite(q) || p == q) return p == q ? label_q : winding(p);
+  // winding(p) = winding(q) + the signed proper crossings of pq, counted as winding() counts
+  // those of its ray (q in place of the far point). Any contact at an edge, a vertex, an end or
+  // along a plane falls back to the ray.
+  const auto& V = surface_.vertices;
+  const auto& T = surface_.triangles;
+  int w = 0;
+  bool degenerate = false;
+  double tmax = 1.0;
+  tree_.query_segment(p, q, tmax, [&](Index t) {
+    const Point3 &a = V[T[t][0]], &b = V[T[t][1]], &c = V[T[t][2]];
+    const Sign s1 = orient3d(a, b, c, p), s2 = orient3d(a, b, c, q);
+    if (s1 == s2 && s1 != Sign::ZERO) return true;  // one side
+    if (s1 == Sign::ZERO || s2 == Sign::ZERO) {
+      degenerate = segment_triangle(p, q, a, b, c) != SegmentTriangle::Disjoint;
+      return !degenerate;
+    }
+    const Sign o1 = orient3d(p, q, a, b), o2 = orient3d(p, q, b, c), o3 = orient3d(p, q, c, a);
+    const bool pos = o1 == Sign::POSITIVE || o2 == Sign::POSITIVE || o3 == Sign::POSITIVE;
+    const bool neg = o1 == Sign::NEGATIVE || o2 == Sign::NEGATIVE || o3 == Sign::NEGATIVE;
+    if (pos && neg) return true;  // misses
+    if (o1 == Sign::ZERO || o2 == Sign::ZERO || o3 == Sign::ZERO) {
+      degenerate = true;  // through an edge or a vertex
+      return false;
+    }
+    w += (s1 == Sign::NEGATIVE ? 1 : -1) * orientation_[std::size_t(component_[t])];
+    return true;
+  });
+  return degenerate ? winding(p) : label_q + w;
+}
+
 std::optional<Intersection> SurfaceOracle::intersect(const Point3& a, const Point3& b) const {
+  return first_hit(a, b, nullptr);
+}
+
+std::optional<Intersection> SurfaceOracle::intersect_from(const Point3& a, const Point3& q,
+                                                          int label_q, const Point3& b) const {
+  if (a == b) return std::nullopt;
+  const int label_a = label_near(a, q, label_q);
+  return first_hit(a, b, &label_a);
+}
+
+std::optional<Intersection> SurfaceOracle::first_hit(const Point3& a, const Point3& b,
+                                                     const int* label_a) const {
   if (a == b) return std::nullopt;
   const auto& V = surface_.vertices;
   const auto& T = surface_.triangles;
   const Point3 d = b - a;
   double best = std::numeric_limits<double>::infinity(), second = best;
   Index best_tri = NONE;
+  bool best_proper = false;
   double tmax = 1.0;
   tree_.query_segment(a, b, tmax, [&](Index tri) {
     const Point3 &p = V[T[tri][0]], &q = V[T[tri][1]], &r = V[T[tri][2]];
@@ -422,6 +481,9 @@ std::optional<Intersection> SurfaceOracle::intersect(const Point3& a, const Poin
       second = best;
       best = t;
       best_tri = tri;
+      best_proper = k == SegmentTriangle::Proper;
+    } else if (t == best) {
+      best_proper = false;  // two contacts at one parameter
     } else if (t > best && t < second) {
       second = t;
     }
@@ -439,7 +501,16 @@ std::optional<Intersection> SurfaceOracle::intersect(const Point3& a, const Poin
   }
   r.primitive = best_tri;
   r.patch = surface_.patches.empty() ? component_[best_tri] : surface_.patches[best_tri];
-  r.label_before = winding(a);
+  r.label_before = label_a ? *label_a : winding(a);
+  if (best_proper) {
+    // Through the open triangle of a surface without self-intersections: the winding number
+    // changes by its component's orientation, with the sign winding() gives the crossing.
+    const Point3 &p = V[T[best_tri][0]], &q = V[T[best_tri][1]], &s = V[T[best_tri][2]];
+    const int delta = (orient3d(p, q, s, a) == Sign::NEGATIVE ? 1 : -1) *
+                      orientation_[std::size_t(component_[best_tri])];
+    r.label_after = r.label_before - delta;
+    return r;
+  }
   // The label just past the hit: at the middle of the hit and the next distinct hit (or b).
   const double next = std::isfinite(second) && second > best ? second : 1.0;
   r.label_after = next > best ? winding(a + (0.5 * (best + next)) * d) : r.label_before;

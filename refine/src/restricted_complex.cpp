@@ -226,8 +226,23 @@ void RestrictedComplex::evaluate_cell(Index c) {
   const bool far = vertex_kind(v0) == VertexKind::Far || vertex_kind(v1) == VertexKind::Far ||
                    vertex_kind(v2) == VertexKind::Far || vertex_kind(v3) == VertexKind::Far;
   far_[c] = far ? 1 : 0;
-  // A circumcenter that is not finite (a numerically flat cell) is treated as outside.
-  label_[c] = (far || !is_finite(b.center)) ? 0 : oracle_.label(b.center);
+  // A circumcenter that is not finite (out of the double range) is treated as outside.
+  if (far || !is_finite(b.center)) {
+    label_[c] = 0;
+    return;
+  }
+  // The label from a neighbour's dual vertex when the oracle can prove that the dual edge
+  // between them does not meet the boundary (label_near: exact, a short segment query instead
+  // of a ray across the model). Neighbours created in this round and not yet evaluated carry
+  // kUnknownLabel; far and infinite ones carry a conventional 0 and are not used.
+  for (int k = 0; k < 4; ++k) {
+    const Index n = dt_.neighbor(c, k);
+    if (label_[n] == kUnknownLabel || far_[n] || dt_.is_infinite_cell(n) || !is_finite(ball_[n].center))
+      continue;
+    label_[c] = oracle_.label_near(b.center, ball_[n].center, label_[n]);
+    return;
+  }
+  label_[c] = oracle_.label(b.center);
 }
 
 void RestrictedComplex::evaluate_facet(Index c, int k, ComplexChanges& changes) {
@@ -252,7 +267,10 @@ void RestrictedComplex::evaluate_facet(Index c, int k, ComplexChanges& changes) 
   const Point3 a = tc + (dot(ca - tc, nrm) * inv) * nrm;
   const Point3 b = tc + (dot(cb - tc, nrm) * inv) * nrm;
   // Never hand a non-finite segment to the oracle (a circumcenter out of the double range).
-  const auto hit = (is_finite(a) && is_finite(b)) ? oracle_.intersect(a, b) : std::nullopt;
+  // The label at a follows from the cell's dual vertex ca (a is its projection).
+  const auto hit = (is_finite(a) && is_finite(b))
+                       ? oracle_.intersect_from(a, ca, from_c ? label_[c] : label_[n], b)
+                       : std::nullopt;
   if (!hit) {
     ++missed_;
     return;
@@ -328,6 +346,7 @@ void RestrictedComplex::update(const std::vector<Index>& destroyed,
     }
   // 2. Evaluate the created cells.
   ++round_counter_;
+  for (Index c : created) label_[c] = kUnknownLabel;
   for (Index c : created) evaluate_cell(c);
   // 3. Evaluate every facet of a created cell once (a facet between two created cells is
   //    evaluated from the one with the smaller id).

@@ -4,6 +4,7 @@
 #include <doctest/doctest.h>
 
 #include <functional>
+#include <random>
 #include <string>
 
 #include "sphere_surface.h"
@@ -148,4 +149,19 @@ TEST_CASE("nested_surface_oracle: a hollow surface and a ball inside its cavity"
   // components and not the other.
   const std::string msg = what_of([&] { NestedSurfaceOracle({hollow, icosphere({0, 0, 0}, 0.8, 1)}); });
   CHECK(msg.find("interleave") != std::string::npos);
+}
+
+TEST_CASE("nested_surface_oracle: label_near agrees with label") {
+  const NestedSurfaceOracle o({icosphere({0, 0, 0}, 1.0, 2), icosphere({-0.45, 0, 0}, 0.3, 1),
+                               icosphere({0.45, 0, 0}, 0.3, 1)});
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> u(-1.2, 1.2), v(-0.3, 0.3);
+  int differ = 0;
+  for (int i = 0; i < 4000; ++i) {
+    const Point3 q{u(rng), u(rng), u(rng)};
+    const Point3 p = q + Point3{v(rng), v(rng), v(rng)};
+    REQUIRE(o.label_near(p, q, o.label(q)) == o.label(p));
+    differ += o.label(p) != o.label(q);
+  }
+  CHECK(differ > 200);
 }

@@ -454,3 +454,78 @@ TEST_CASE("surface_oracle: crossings keep the coordinates an axis-aligned face o
   CHECK(faces == 3000);
   CHECK(edges > 100);
 }
+
+// label_near (the complex labels a new cell from its neighbour's dual vertex) must equal the
+// ray-based label everywhere: random pairs on the shared meshes and on nested cubes (winding
+// numbers 0, 1, 2), and degenerate pairs on a cube (ends on faces, segments through edges and
+// vertices, along faces).
+TEST_CASE("surface_oracle: label_near agrees with label, also through edges and on faces") {
+  std::mt19937 rng(21);
+  auto check_pairs = [&](const SurfaceOracle& o, double lo, double hi, double reach, int n) {
+    std::uniform_real_distribution<double> u(lo, hi), v(-reach, reach);
+    int differ = 0;
+    for (int i = 0; i < n; ++i) {
+      const Point3 q{u(rng), u(rng), u(rng)};
+      const Point3 p = q + Point3{v(rng), v(rng), v(rng)};
+      const int lq = o.label(q), lp = o.label(p);
+      REQUIRE(o.label_near(p, q, lq) == lp);
+      differ += lp != lq;
+    }
+    return differ;
+  };
+  for (const std::string name : {"spot.obj", "rocker-arm.obj"}) {
+    CAPTURE(name);
+    const SurfaceOracle o(io::read_obj(TESSERA_SHARED_DATA_DIR "/meshes/" + name));
+    const Box3 b = o.bbox();
+    CHECK(check_pairs(o, b.lo.x, b.hi.x, 0.1 * (b.hi.x - b.lo.x), 3000) > 50);
+  }
+  TriangleSurface nested;
+  add_cube(nested, {0, 0, 0}, 1.0);
+  add_cube(nested, {0, 0, 0}, 0.5);  // same orientation: winding 2 inside the inner cube
+  const SurfaceOracle on(nested);
+  CHECK(on.label({0, 0, 0}) == 2);
+  CHECK(check_pairs(on, -1.2, 1.2, 0.6, 5000) > 500);
+  // Degenerate: dyadic points on the faces, edges and vertices of a cube, and pairs along them.
+  TriangleSurface cube;
+  add_cube(cube, {0, 0, 0}, 1.0);
+  const SurfaceOracle oc(cube);
+  std::uniform_int_distribution<int> g(-6, 6);
+  int tested = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const Point3 q{g(rng) / 4.0, g(rng) / 4.0, g(rng) / 4.0}, p{g(rng) / 4.0, g(rng) / 4.0, g(rng) / 4.0};
+    REQUIRE(oc.label_near(p, q, oc.label(q)) == oc.label(p));
+    ++tested;
+  }
+  CHECK(tested == 20000);
+}
+
+TEST_CASE("surface_oracle: intersect_from gives intersect's answer, labels included") {
+  TriangleSurface nested;
+  add_cube(nested, {0, 0, 0}, 1.0);
+  add_cube(nested, {0, 0, 0}, 0.5);
+  const SurfaceOracle o(nested);
+  std::mt19937 rng(8);
+  std::uniform_real_distribution<double> u(-1.3, 1.3), v(-0.05, 0.05);
+  std::uniform_int_distribution<int> g(-5, 5);
+  int hits = 0;
+  for (int i = 0; i < 6000; ++i) {
+    Point3 a{u(rng), u(rng), u(rng)}, b{u(rng), u(rng), u(rng)};
+    if (i % 3 == 0) a = {g(rng) / 4.0, g(rng) / 4.0, g(rng) / 4.0};  // on faces and edges
+    const Point3 q = a + Point3{v(rng), v(rng), v(rng)};
+    const auto x = o.intersect(a, b), y = o.intersect_from(a, q, o.label(q), b);
+    REQUIRE(x.has_value() == y.has_value());
+    if (!x) continue;
+    ++hits;
+    CHECK(x->t == y->t);
+    CHECK(x->point == y->point);
+    CHECK(x->patch == y->patch);
+    CHECK(x->label_before == y->label_before);
+    CHECK(x->label_after == y->label_after);
+    // Just past the hit (the two cubes are 0.5 apart: no second contact within 1e-9).
+    if (i % 3 != 0) {
+      CHECK(x->label_before == o.label(a));
+      CHECK(x->label_after == o.label(a + (x->t + 1e-9 / norm(b - a)) * (b - a)));
+    }
+  }
+  CHECK(hits > 2000);
+}

@@ -66,6 +66,8 @@ class NestedSurfaceOracle final : public Oracle {
   /// component of every surface gets its points); components renumbered consecutively.
   std::vector<InitialPoint> initial_points(std::size_t n_hint) const override;
   int label(const Point3& p) const override;
+  /// label_q when the closed segment pq meets none of the surfaces (exact), else label(p).
+  int label_near(const Point3& p, const Point3& q, int label_q) const override;
   std::optional<Intersection> intersect(const Point3& a, const Point3& b) const override;
   /// Every contact with any surface, in order of t (at most 64 per surface are seen); labels
   /// updated crossing by crossing as in intersect().

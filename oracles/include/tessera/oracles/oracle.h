@@ -99,12 +99,29 @@ class Oracle {
   /// Subdomain index at p: 0 outside, > 0 inside a subdomain.
   virtual int label(const Point3& p) const = 0;
 
+  /// label(p), given a point q of known label label_q (e.g. the dual Voronoi vertex next door):
+  /// an oracle may answer label_q when it can prove that the segment pq does not meet the
+  /// boundary (a short segment query instead of a ray across the model). Always equal to
+  /// label(p). Default: label(p).
+  virtual int label_near(const Point3& p, const Point3& /*q*/, int /*label_q*/) const {
+    return label(p);
+  }
+
   /// The cheap test: true iff label(a) != label(b) (then a crossing exists on [a, b]).
   virtual bool bipolar(const Point3& a, const Point3& b) const { return label(a) != label(b); }
 
   /// First detected boundary crossing on the segment a -> b, or nothing (see the file comment
   /// for accuracy and several crossings).
   virtual std::optional<Intersection> intersect(const Point3& a, const Point3& b) const = 0;
+
+  /// intersect(a, b) for a caller that knows the label label_q of a point q near a (the
+  /// restricted complex: the cell's dual vertex, of which a is the projection onto the facet's
+  /// Voronoi line), so that an oracle whose labels are expensive may derive label(a) from it
+  /// (label_near). Same result as intersect(a, b). Default: intersect(a, b).
+  virtual std::optional<Intersection> intersect_from(const Point3& a, const Point3& /*q*/,
+                                                     int /*label_q*/, const Point3& b) const {
+    return intersect(a, b);
+  }
 
   /// All detected boundary crossings on a -> b in increasing t (the topological-ball refiner's
   /// "does this Voronoi edge meet the surface more than once", Cheng, Dey, Ramos & Ray 2004).

@@ -69,7 +69,15 @@ class SurfaceOracle final : public Oracle {
   /// construction.
   std::vector<InitialPoint> initial_points(std::size_t n_hint) const override;
   int label(const Point3& p) const override;
+  /// label_q plus the signed proper crossings of segment pq (exact; the winding number changes
+  /// by the crossed component's orientation at each), or label(p) when pq touches the surface
+  /// at an edge, a vertex, an end or along a plane.
+  int label_near(const Point3& p, const Point3& q, int label_q) const override;
+  /// True iff the closed segment ab meets a triangle of the surface (exact).
+  bool segment_meets_surface(const Point3& a, const Point3& b) const;
   std::optional<Intersection> intersect(const Point3& a, const Point3& b) const override;
+  std::optional<Intersection> intersect_from(const Point3& a, const Point3& q, int label_q,
+                                             const Point3& b) const override;
   /// Every contact in order of t; a contact through an edge or vertex shared by several
   /// triangles counts once (decided exactly). Beyond 64 distinct contacts the count is an upper
   /// bound (further contacts are not de-duplicated) and only the first 64 can be returned.
@@ -90,6 +98,8 @@ class SurfaceOracle final : public Oracle {
   void check_self_intersections() const;
   /// Winding number of p (see label()); never fails (re-shoots on degeneracy).
   int winding(const Point3& p) const;
+  // intersect() and intersect_from(): label_a, when given, is label(a).
+  std::optional<Intersection> first_hit(const Point3& a, const Point3& b, const int* label_a) const;
 
   TriangleSurface surface_;
   SurfaceOptions options_;

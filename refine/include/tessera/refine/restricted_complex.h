@@ -153,6 +153,7 @@ class RestrictedComplex {
   };
   std::vector<Ball> ball_;  // one cache-friendly 32-byte record per cell
   std::vector<int> label_;
+  static constexpr int kUnknownLabel = -0x7fffffff;  // created, not yet evaluated (update())
   std::vector<std::uint32_t> stamp_;
   std::vector<std::uint32_t> round_;
   std::vector<std::uint8_t> far_;
