@@ -20,6 +20,7 @@ const char* to_string(MeshStatus status) {
     case MeshStatus::Done: return "done";
     case MeshStatus::VertexBudget: return "vertex budget";
     case MeshStatus::TimeBudget: return "time budget";
+    case MeshStatus::NotManifold: return "not manifold";
   }
   return "unknown";
 }
@@ -113,6 +114,7 @@ class Refiner {
   std::priority_queue<FacetItem> facet_queue_;
   CellQueue cell_queue_;
   std::vector<Index> dirty_vertices_;
+  std::vector<Index> given_up_;  // non-manifold vertices whose refinement point was a vertex
   std::vector<char> dirty_flag_;
   std::vector<Index> bfs_, visited_;
   std::vector<std::uint32_t> visit_mark_;
@@ -320,6 +322,7 @@ MeshResult Refiner::run() {
       if (!refine_facet(best)) {
         // Could not refine (the centre is already a vertex): give up on this vertex.
         log::warning("mesh_domain: a non-manifold vertex could not be refined");
+        given_up_.push_back(v);
       }
       continue;
     }
@@ -333,6 +336,14 @@ MeshResult Refiner::run() {
     }
     break;
   }
+  // A vertex given up on may have become manifold since (later insertions nearby); one that is
+  // still singular makes the result "not manifold", never "done".
+  if (status_ == MeshStatus::Done)
+    for (Index v : given_up_)
+      if (dt_.is_vertex(v) && !rc_.vertex_is_manifold(v) && !rc_.vertex_on_junction(v)) {
+        status_ = MeshStatus::NotManifold;
+        break;
+      }
   res.status = status_;
   res.seconds_refine = seconds_since(t0_);
   if (res.seconds_surface == 0) res.seconds_surface = res.seconds_refine;

@@ -159,6 +159,8 @@ TEST_CASE("surface_mesher: budgets stop the refinement and say so") {
   const auto t = refine::mesh_domain(oracle, opt);
   CHECK(t.status == refine::MeshStatus::TimeBudget);
   CHECK(std::string(refine::to_string(t.status)) == "time budget");
+  CHECK(std::string(refine::to_string(refine::MeshStatus::Done)) == "done");
+  CHECK(std::string(refine::to_string(refine::MeshStatus::NotManifold)) == "not manifold");
 }
 
 TEST_CASE("surface_mesher: invalid criteria are rejected") {

@@ -33,9 +33,11 @@ enum class MeshStatus {
   Done,          ///< every element satisfies the criteria
   VertexBudget,  ///< Budget::max_vertices reached
   TimeBudget,    ///< Budget::max_seconds reached
+  NotManifold,   ///< every queue emptied, but the manifold criterion failed at some vertex whose
+                 ///< refinement point was already a vertex: the surface is not a manifold
 };
 
-/// "done", "vertex budget" or "time budget" (the tools' `status` JSON value).
+/// "done", "vertex budget", "time budget" or "not manifold" (the tools' `status` JSON value).
 const char* to_string(MeshStatus status);
 
 /// A progress report, sent about every MeshOptions::progress_seconds.
