@@ -29,6 +29,10 @@ LabelImageOracle::LabelImageOracle(LabelImage image, const LabelImageOptions& op
     : image_(std::move(image)), options_(options) {
   const auto& d = image_.dims;
   if (d[0] == 0 || d[1] == 0 || d[2] == 0) throw InvalidInput("image: empty (a dimension is 0)");
+  for (std::size_t i = 0; i < 3; ++i)
+    if (d[i] >= (std::size_t(1) << 21))
+      throw InvalidInput("image: dimension " + std::to_string(i) + " has " + std::to_string(d[i]) +
+                         " voxels (at most 2097151 per axis)");
   if (image_.labels.size() != d[0] * d[1] * d[2])
     throw InvalidInput("image: " + std::to_string(image_.labels.size()) + " labels for " +
                        std::to_string(d[0]) + "x" + std::to_string(d[1]) + "x" +
@@ -72,6 +76,17 @@ int LabelImageOracle::trilinear_label(const Point3& p) const {
     const double fl = std::floor(u);
     i0[i] = long(fl);
     f[i] = u - fl;
+  }
+  // Interior cells (the common case): the eight corner labels by strides; one label, no weights.
+  const auto& dm = image_.dims;
+  if (i0[0] >= 0 && i0[1] >= 0 && i0[2] >= 0 && i0[0] + 1 < long(dm[0]) && i0[1] + 1 < long(dm[1]) &&
+      i0[2] + 1 < long(dm[2])) {
+    const std::size_t sy = dm[0], sz = dm[0] * dm[1];
+    const std::int32_t* v = image_.labels.data() + image_.index(std::size_t(i0[0]), std::size_t(i0[1]), std::size_t(i0[2]));
+    const std::int32_t l[8] = {v[0], v[1], v[sy], v[sy + 1], v[sz], v[sz + 1], v[sz + sy], v[sz + sy + 1]};
+    if (l[0] == l[1] && l[0] == l[2] && l[0] == l[3] && l[0] == l[4] && l[0] == l[5] && l[0] == l[6] &&
+        l[0] == l[7])
+      return l[0];
   }
   int labs[8];
   double wsum[8];
@@ -311,7 +326,7 @@ std::vector<InitialPoint> LabelImageOracle::initial_points(std::size_t n_hint) c
   const auto& d = image_.dims;
   const std::size_t n = image_.labels.size();
   std::vector<std::uint32_t> comp(n, UINT32_MAX);
-  std::vector<std::size_t> queue;
+  std::vector<std::uint64_t> queue;
   std::vector<InitialPoint> out;
   auto center = [&](std::size_t i, std::size_t j, std::size_t k) {
     return Point3{image_.origin[0] + double(i) * image_.spacing[0],
@@ -324,18 +339,29 @@ std::vector<InitialPoint> LabelImageOracle::initial_points(std::size_t n_hint) c
   std::vector<Point3> faces;  // up to kFaces boundary-face centres of the current component
   constexpr std::size_t kFaces = 256;
   const std::size_t kmin = std::size_t(std::max(1, options_.min_points_per_component));
-  for (std::size_t s = 0; s < n; ++s) {
+  // The queue holds voxel coordinates packed in 21 bits each (shifts, not divisions, to decode:
+  // three divisions per voxel were most of the flood fill's time); dimensions < 2^21 (checked by
+  // the constructor).
+  auto pack = [](std::size_t i, std::size_t j, std::size_t k) {
+    return std::uint64_t(i) | (std::uint64_t(j) << 21) | (std::uint64_t(k) << 42);
+  };
+  std::size_t s = 0;
+  for (std::size_t k0 = 0; k0 < d[2]; ++k0)
+  for (std::size_t j0 = 0; j0 < d[1]; ++j0)
+  for (std::size_t i0 = 0; i0 < d[0]; ++i0, ++s) {
     if (comp[s] != UINT32_MAX) continue;
     const std::int32_t l = image_.labels[s];
     const std::uint32_t id = ncomp++;
     bool border = false;
     faces.clear();
     queue.clear();
-    queue.push_back(s);
+    queue.push_back(pack(i0, j0, k0));
     comp[s] = id;
     for (std::size_t q = 0; q < queue.size(); ++q) {
-      const std::size_t x = queue[q];
-      const std::size_t i = x % d[0], j = (x / d[0]) % d[1], k = x / (d[0] * d[1]);
+      const std::uint64_t pq = queue[q];
+      const std::size_t i = std::size_t(pq & 0x1fffff), j = std::size_t((pq >> 21) & 0x1fffff),
+                        k = std::size_t(pq >> 42);
+      const std::size_t x = i + d[0] * (j + d[1] * k);
       const std::size_t c[3] = {i, j, k};
       const std::size_t stride[3] = {1, d[0], d[0] * d[1]};
       for (std::size_t ax = 0; ax < 3; ++ax) {
@@ -346,7 +372,9 @@ std::vector<InitialPoint> LabelImageOracle::initial_points(std::size_t n_hint) c
           if (inside && image_.labels[y] == l) {
             if (comp[y] == UINT32_MAX) {
               comp[y] = id;
-              queue.push_back(y);
+              std::size_t cy[3] = {i, j, k};
+              cy[ax] = side < 0 ? cy[ax] - 1 : cy[ax] + 1;
+              queue.push_back(pack(cy[0], cy[1], cy[2]));
             }
           } else if (faces.size() < kFaces) {  // a boundary face of the component
             Point3 p = center(i, j, k);
@@ -393,51 +421,68 @@ std::vector<InitialPoint> LabelImageOracle::initial_points(std::size_t n_hint) c
       if (!inside(i, j, k)) return -1;
       return seed_of[comp[image_.index(std::size_t(i), std::size_t(j), std::size_t(k))]];
     };
-    std::size_t count = 0;
-    for (int pass = 0; pass < 2; ++pass) {
-      const std::size_t stride = pass == 0 ? 1 : std::max<std::size_t>(1, count / 20000);
-      std::size_t seen = 0;
-      std::vector<Point3> cand;
-      std::vector<int> cand_comp;
+    // One scan collects the boundary faces (lower face along each axis between different
+    // labels, and the image border) as (i, j, k, axis); a stride keeps about 20000 of them.
+    struct Face {
+      std::uint32_t i, j, k, ax;
+    };
+    std::vector<Face> all;
+    {
+      const std::int32_t* v = image_.labels.data();
+      const std::size_t sy = d[0], sz = d[0] * d[1];
       for (long k = 0; k <= long(d[2]); ++k)
-        for (long j = 0; j <= long(d[1]); ++j)
+        for (long j = 0; j <= long(d[1]); ++j) {
+          const bool row_in = k < long(d[2]) && j < long(d[1]);
           for (long i = 0; i <= long(d[0]); ++i) {
+            if (row_in && i > 0 && j > 0 && k > 0 && i < long(d[0])) {  // interior: no bounds checks
+              const std::size_t x = std::size_t(i) + sy * std::size_t(j) + sz * std::size_t(k);
+              const std::int32_t here = v[x];
+              if (here != v[x - 1]) all.push_back({std::uint32_t(i), std::uint32_t(j), std::uint32_t(k), 0});
+              if (here != v[x - sy]) all.push_back({std::uint32_t(i), std::uint32_t(j), std::uint32_t(k), 1});
+              if (here != v[x - sz]) all.push_back({std::uint32_t(i), std::uint32_t(j), std::uint32_t(k), 2});
+              continue;
+            }
             const int here = label_or0(i, j, k);
             const long nb[3][3] = {{i - 1, j, k}, {i, j - 1, k}, {i, j, k - 1}};
-            for (int ax = 0; ax < 3; ++ax) {
-              if (here == label_or0(nb[ax][0], nb[ax][1], nb[ax][2])) continue;
-              if (pass == 0) {
-                ++count;
-                continue;
-              }
-              if (seen++ % stride) continue;
-              Point3 p = center(std::size_t(i), std::size_t(j), std::size_t(k));
-              // center() of an index one past the end is still the right arithmetic point.
-              p[std::size_t(ax)] -= 0.5 * image_.spacing[std::size_t(ax)];
-              cand.push_back(p);
-              const int sa = seed_at(i, j, k);
-              cand_comp.push_back(sa >= 0 ? sa : seed_at(nb[ax][0], nb[ax][1], nb[ax][2]));
-            }
+            for (std::uint32_t ax = 0; ax < 3; ++ax)
+              if (here != label_or0(nb[ax][0], nb[ax][1], nb[ax][2]))
+                all.push_back({std::uint32_t(i), std::uint32_t(j), std::uint32_t(k), ax});
           }
-      if (pass == 0) continue;
+        }
+    }
+    {
+      const std::size_t stride = std::max<std::size_t>(1, all.size() / 20000);
+      std::vector<Point3> cand;
+      std::vector<int> cand_comp;
+      for (std::size_t m = 0; m < all.size(); m += stride) {
+        const long i = long(all[m].i), j = long(all[m].j), k = long(all[m].k);
+        const int ax = int(all[m].ax);
+        const long nb[3][3] = {{i - 1, j, k}, {i, j - 1, k}, {i, j, k - 1}};
+        Point3 p = center(std::size_t(i), std::size_t(j), std::size_t(k));
+        // center() of an index one past the end is still the right arithmetic point.
+        p[std::size_t(ax)] -= 0.5 * image_.spacing[std::size_t(ax)];
+        cand.push_back(p);
+        const int sa = seed_at(i, j, k);
+        cand_comp.push_back(sa >= 0 ? sa : seed_at(nb[ax][0], nb[ax][1], nb[ax][2]));
+      }
       std::vector<double> dist(cand.size(), std::numeric_limits<double>::infinity());
       for (const auto& o : out)
         for (std::size_t c = 0; c < cand.size(); ++c)
           dist[c] = std::min(dist[c], squared_distance(cand[c], o.point));
-      if (options_.interpolation == LabelInterpolation::Trilinear) {
-        std::vector<InitialPoint> tmp(cand.size());
-        for (std::size_t c = 0; c < cand.size(); ++c) tmp[c] = {cand[c], cand_comp[c]};
-        snap_to_boundary(tmp);
-        for (std::size_t c = 0; c < cand.size(); ++c) cand[c] = tmp[c].point;
-      }
-      while (out.size() < n_hint && !cand.empty()) {
+      // Farthest-point sampling over the voxel-face centres; with trilinear labels only the
+      // chosen ones are snapped to the interpolated boundary (snapping all 20000 candidates, a
+      // bisection each, was a third of the meshing time of a 100^3 image at 4-voxel size).
+      std::vector<InitialPoint> chosen;
+      while (out.size() + chosen.size() < n_hint && !cand.empty()) {
         const std::size_t far =
             std::size_t(std::max_element(dist.begin(), dist.end()) - dist.begin());
         if (!(dist[far] > 0)) break;
-        out.push_back({cand[far], cand_comp[far]});
+        chosen.push_back({cand[far], cand_comp[far]});
         for (std::size_t c = 0; c < cand.size(); ++c)
           dist[c] = std::min(dist[c], squared_distance(cand[c], cand[far]));
       }
+      if (options_.interpolation == LabelInterpolation::Trilinear) snap_to_boundary(chosen);
+      out.insert(out.end(), chosen.begin(), chosen.end());
     }
   }
   return out;
