@@ -8,7 +8,7 @@
 namespace tessera::kernel {
 namespace detail {
 
-thread_local ThreadPredicateCounters* tl_predicate_counters = nullptr;
+constinit thread_local ThreadPredicateCounters* tl_predicate_counters = nullptr;
 
 namespace {
 

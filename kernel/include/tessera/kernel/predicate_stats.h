@@ -76,13 +76,16 @@ struct alignas(64) ThreadPredicateCounters {
 #endif
 
 /// This thread's block, nullptr before its first predicate call.
-TESSERA_TLS_MODEL extern thread_local ThreadPredicateCounters* tl_predicate_counters;
+/// `constinit`: the variable is known to be statically initialized, so an access from another
+/// translation unit needs no TLS wrapper call / init-function test (GCC emits one per access for
+/// a plain `extern thread_local`).
+TESSERA_TLS_MODEL extern thread_local constinit ThreadPredicateCounters* tl_predicate_counters;
 
 /// Allocates (or recycles) and registers this thread's block; called once per thread.
 [[gnu::cold, gnu::noinline]] ThreadPredicateCounters* register_predicate_thread();
 
 /// Adds one to counter `k` of `id` for the calling thread (no lock-prefixed instruction).
-inline void count(PredicateId id, CounterKind k) {
+[[gnu::always_inline]] inline void count(PredicateId id, CounterKind k) {
   ThreadPredicateCounters* b = tl_predicate_counters;
   if (b == nullptr) [[unlikely]] b = register_predicate_thread();
   std::atomic<std::uint64_t>& c = b->v[std::size_t(id)][std::size_t(k)];

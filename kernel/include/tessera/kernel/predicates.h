@@ -25,10 +25,11 @@
 /// The NaN/inf check costs nothing on the fast path: such input makes the filter undecided, and
 /// the exact stage checks finiteness before anything else.
 ///
-/// Cost: orient3d / insphere / power_test3 and the 4D ones are inline (filter + one relaxed
-/// per-thread counter); the exact stage is out of line and cold. Inputs whose coordinates (and
-/// weights) are small integers, the usual degenerate test input, are evaluated exactly in double
-/// before GMP is tried (predicates.cpp, "stage 1b"), perturbation included. Statistics:
+/// Cost: orient3d / insphere / power_test3 and the 4D ones are forced inline into their callers
+/// (filter + one relaxed per-thread counter: no call, no argument spills, one well-predicted
+/// branch); the exact stage is out of line and cold. Inputs whose coordinates (and weights) are
+/// small integers, the usual degenerate test input, are evaluated exactly in double before GMP is
+/// tried (predicates.cpp, "stage 1b"), perturbation included. Statistics:
 /// predicate_stats.h (`exact` counts both exact evaluations, `filter_failures` the calls the
 /// filter left undecided).
 ///
@@ -238,97 +239,100 @@ namespace detail {
                                                    const WeightedPoint4&, const WeightedPoint4&,
                                                    const WeightedPoint4&, const WeightedPoint4&,
                                                    bool perturb);
-inline void count_call(PredicateId id) { count(id, CounterKind::calls); }
+TESSERA_FILTER_INLINE void count_call(PredicateId id) { count(id, CounterKind::calls); }
 }  // namespace detail
 
-inline Sign orient3d(const Point3& a, const Point3& b, const Point3& c, const Point3& d) {
+TESSERA_FILTER_INLINE Sign orient3d(const Point3& a, const Point3& b, const Point3& c,
+                                    const Point3& d) {
   detail::count_call(PredicateId::orient3d);
-  const int s = filter::orient3d(a, b, c, d);
-  if (s != 0) [[likely]]
-    return static_cast<Sign>(s);
+  const filter::FilterValue v = filter::orient3d_value(a, b, c, d);
+  if (filter::certain(v)) [[likely]]
+    return static_cast<Sign>(filter::sign_of(v.det));
   return detail::orient3d_slow(a, b, c, d);
 }
 
-inline Sign insphere(const Point3& a, const Point3& b, const Point3& c, const Point3& d,
-                     const Point3& e) {
+TESSERA_FILTER_INLINE Sign insphere(const Point3& a, const Point3& b, const Point3& c,
+                                    const Point3& d, const Point3& e) {
   detail::count_call(PredicateId::insphere);
-  const int s = filter::insphere(a, b, c, d, e);
-  if (s != 0) [[likely]]
-    return static_cast<Sign>(s);
+  const filter::FilterValue v = filter::insphere_value(a, b, c, d, e);
+  if (filter::certain(v)) [[likely]]
+    return static_cast<Sign>(-filter::sign_of(v.det));
   return detail::insphere_slow(a, b, c, d, e, false);
 }
 
-inline Sign insphere_perturbed(const Point3& a, const Point3& b, const Point3& c, const Point3& d,
-                               const Point3& e) {
+TESSERA_FILTER_INLINE Sign insphere_perturbed(const Point3& a, const Point3& b, const Point3& c,
+                                              const Point3& d, const Point3& e) {
   detail::count_call(PredicateId::insphere);
-  const int s = filter::insphere(a, b, c, d, e);
-  if (s != 0) [[likely]]
-    return static_cast<Sign>(s);
+  const filter::FilterValue v = filter::insphere_value(a, b, c, d, e);
+  if (filter::certain(v)) [[likely]]
+    return static_cast<Sign>(-filter::sign_of(v.det));
   return detail::insphere_slow(a, b, c, d, e, true);
 }
 
-inline Sign power_test3(const WeightedPoint3& a, const WeightedPoint3& b, const WeightedPoint3& c,
-                        const WeightedPoint3& d, const WeightedPoint3& e) {
+TESSERA_FILTER_INLINE Sign power_test3(const WeightedPoint3& a, const WeightedPoint3& b,
+                                       const WeightedPoint3& c, const WeightedPoint3& d,
+                                       const WeightedPoint3& e) {
   detail::count_call(PredicateId::power_test3);
-  const int s = filter::power_test3(a, b, c, d, e);
-  if (s != 0) [[likely]]
-    return static_cast<Sign>(s);
+  const filter::FilterValue v = filter::power_test3_value(a, b, c, d, e);
+  if (filter::certain(v)) [[likely]]
+    return static_cast<Sign>(-filter::sign_of(v.det));
   return detail::power_test3_slow(a, b, c, d, e, false);
 }
 
-inline Sign power_test3_perturbed(const WeightedPoint3& a, const WeightedPoint3& b,
-                                  const WeightedPoint3& c, const WeightedPoint3& d,
-                                  const WeightedPoint3& e) {
+TESSERA_FILTER_INLINE Sign power_test3_perturbed(const WeightedPoint3& a, const WeightedPoint3& b,
+                                                 const WeightedPoint3& c, const WeightedPoint3& d,
+                                                 const WeightedPoint3& e) {
   detail::count_call(PredicateId::power_test3);
-  const int s = filter::power_test3(a, b, c, d, e);
-  if (s != 0) [[likely]]
-    return static_cast<Sign>(s);
+  const filter::FilterValue v = filter::power_test3_value(a, b, c, d, e);
+  if (filter::certain(v)) [[likely]]
+    return static_cast<Sign>(-filter::sign_of(v.det));
   return detail::power_test3_slow(a, b, c, d, e, true);
 }
 
-inline Sign orient4d(const Point4& a, const Point4& b, const Point4& c, const Point4& d,
-                     const Point4& e) {
+TESSERA_FILTER_INLINE Sign orient4d(const Point4& a, const Point4& b, const Point4& c,
+                                    const Point4& d, const Point4& e) {
   detail::count_call(PredicateId::orient4d);
-  const int s = filter::orient4d(a, b, c, d, e);
-  if (s != 0) [[likely]]
-    return static_cast<Sign>(s);
+  const filter::FilterValue v = filter::orient4d_value(a, b, c, d, e);
+  if (filter::certain(v)) [[likely]]
+    return static_cast<Sign>(filter::sign_of(v.det));
   return detail::orient4d_slow(a, b, c, d, e);
 }
 
-inline Sign insphere4(const Point4& a, const Point4& b, const Point4& c, const Point4& d,
-                      const Point4& e, const Point4& f) {
+TESSERA_FILTER_INLINE Sign insphere4(const Point4& a, const Point4& b, const Point4& c,
+                                     const Point4& d, const Point4& e, const Point4& f) {
   detail::count_call(PredicateId::insphere4);
-  const int s = filter::insphere4(a, b, c, d, e, f);
-  if (s != 0) [[likely]]
-    return static_cast<Sign>(s);
+  const filter::FilterValue v = filter::insphere4_value(a, b, c, d, e, f);
+  if (filter::certain(v)) [[likely]]
+    return static_cast<Sign>(filter::sign_of(v.det));
   return detail::insphere4_slow(a, b, c, d, e, f, false);
 }
 
-inline Sign insphere4_perturbed(const Point4& a, const Point4& b, const Point4& c, const Point4& d,
-                                const Point4& e, const Point4& f) {
+TESSERA_FILTER_INLINE Sign insphere4_perturbed(const Point4& a, const Point4& b, const Point4& c,
+                                               const Point4& d, const Point4& e, const Point4& f) {
   detail::count_call(PredicateId::insphere4);
-  const int s = filter::insphere4(a, b, c, d, e, f);
-  if (s != 0) [[likely]]
-    return static_cast<Sign>(s);
+  const filter::FilterValue v = filter::insphere4_value(a, b, c, d, e, f);
+  if (filter::certain(v)) [[likely]]
+    return static_cast<Sign>(filter::sign_of(v.det));
   return detail::insphere4_slow(a, b, c, d, e, f, true);
 }
 
-inline Sign power_test4(const WeightedPoint4& a, const WeightedPoint4& b, const WeightedPoint4& c,
-                        const WeightedPoint4& d, const WeightedPoint4& e, const WeightedPoint4& f) {
+TESSERA_FILTER_INLINE Sign power_test4(const WeightedPoint4& a, const WeightedPoint4& b,
+                                       const WeightedPoint4& c, const WeightedPoint4& d,
+                                       const WeightedPoint4& e, const WeightedPoint4& f) {
   detail::count_call(PredicateId::power_test4);
-  const int s = filter::power_test4(a, b, c, d, e, f);
-  if (s != 0) [[likely]]
-    return static_cast<Sign>(s);
+  const filter::FilterValue v = filter::power_test4_value(a, b, c, d, e, f);
+  if (filter::certain(v)) [[likely]]
+    return static_cast<Sign>(filter::sign_of(v.det));
   return detail::power_test4_slow(a, b, c, d, e, f, false);
 }
 
-inline Sign power_test4_perturbed(const WeightedPoint4& a, const WeightedPoint4& b,
-                                  const WeightedPoint4& c, const WeightedPoint4& d,
-                                  const WeightedPoint4& e, const WeightedPoint4& f) {
+TESSERA_FILTER_INLINE Sign power_test4_perturbed(const WeightedPoint4& a, const WeightedPoint4& b,
+                                                 const WeightedPoint4& c, const WeightedPoint4& d,
+                                                 const WeightedPoint4& e, const WeightedPoint4& f) {
   detail::count_call(PredicateId::power_test4);
-  const int s = filter::power_test4(a, b, c, d, e, f);
-  if (s != 0) [[likely]]
-    return static_cast<Sign>(s);
+  const filter::FilterValue v = filter::power_test4_value(a, b, c, d, e, f);
+  if (filter::certain(v)) [[likely]]
+    return static_cast<Sign>(filter::sign_of(v.det));
   return detail::power_test4_slow(a, b, c, d, e, f, true);
 }
 
