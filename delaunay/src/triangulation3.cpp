@@ -263,10 +263,12 @@ void Triangulation3::find_conflicts_(Index seed, Index v) {
   // conflict_cells_ doubles as the work queue (cells are appended as they are found). Both
   // arrays are used as raw buffers during the search (sized with room for the four facets of
   // the next cell) and cut to their real lengths at the end: a tested neighbour is written to
-  // both and only one count advances, so the unpredictable in/out answer costs no branch.
+  // both and at most one count advances, so the unpredictable in/out answer costs no branch.
   // The loop is bound by cache misses on the neighbours' vertex and mark slots (and their
-  // points): prefetch one queue entry ahead, i.e. while the cell before is being tested. The
-  // neighbour links of a queued cell are prefetched when it is queued.
+  // points): the neighbours of every queued cell are requested at the start of the iteration
+  // after it was queued (all of them: a fixed look-ahead of two entries missed the cells
+  // queued while the queue was short, i.e. most of a small region). The neighbour links of a
+  // queued cell are prefetched when it is queued.
   std::size_t nq = conflict_cells_.size(), nbf = 0;
   const Index* const cnb = cell_neighbor_.data();
   const Index* const cvx = cell_vertex_.data();
@@ -281,22 +283,24 @@ void Triangulation3::find_conflicts_(Index seed, Index v) {
   auto room = [](std::vector<Index>& a, std::size_t need) {
     if (a.size() < need) a.resize(std::max<std::size_t>(2 * a.size(), need + 64));
   };
-  if (nq > 0) prefetch_around(conflict_cells_[0]);
-  if (nq > 1) prefetch_around(conflict_cells_[1]);
+  std::size_t pf = 0;  // queue entries [0, pf) have had their neighbours prefetched
+  // Calls decided by the in-line static stage, counted in registers, added to counters_ below.
+  std::uint64_t fast_sphere = 0, fast_power = 0;
   for (std::size_t i = 0; i < nq; ++i) {
     room(conflict_cells_, nq + 4);
     room(boundary_facets_, nbf + 4);
     Index* const cq = conflict_cells_.data();
     Index* const bq = boundary_facets_.data();
     const Index c = cq[i];
-    if (i + 2 < nq) prefetch_around(cq[i + 2]);
+    for (; pf < nq; ++pf) prefetch_around(cq[pf]);
     for (int k = 0; k < 4; ++k) {
       const Index f = 4 * c + Index(k);
       const Index n = cnb[f] >> 2;
       const std::uint8_t m = cmk[n];
-      if (m & MARK_CONFLICT) continue;
+      // One branch (tested before or not); a neighbour already in the region advances neither
+      // count, one rejected before is a boundary facet again.
       bool conflict = false;
-      if (!(m & MARK_TESTED)) {
+      if (!(m & (MARK_CONFLICT | MARK_TESTED))) {
         const Index* nv = &cvx[4 * n];
         if (!regular && nv[0] != INFINITE_VERTEX && nv[1] != INFINITE_VERTEX &&
             nv[2] != INFINITE_VERTEX && nv[3] != INFINITE_VERTEX) [[likely]] {
@@ -305,7 +309,7 @@ void Triangulation3::find_conflicts_(Index seed, Index v) {
           // The static stage in line (batch insertion); insphere_ for everything else.
           const int st = static_eps > 0 ? static_sphere_sign(qa, qb, qc, qd, p, static_eps) : 0;
           if (st != 0) [[likely]] {
-            ++counters_.insphere_calls;
+            ++fast_sphere;
             conflict = st > 0;
           } else {
             conflict = insphere_(qa, qb, qc, qd, p) == Sign::POSITIVE;
@@ -318,7 +322,7 @@ void Triangulation3::find_conflicts_(Index seed, Index v) {
                                            points_[nv[2]], wt[nv[2]], points_[nv[3]], wt[nv[3]], p,
                                            wt[v], static_peps);
           if (st != 0) [[likely]] {
-            ++counters_.power_calls;
+            ++fast_power;
             conflict = st > 0;
           } else {
             conflict = in_conflict_(n, v);
@@ -332,11 +336,13 @@ void Triangulation3::find_conflicts_(Index seed, Index v) {
       cq[nq] = n;
       bq[nbf] = f;
       nq += std::size_t(conflict);
-      nbf += std::size_t(!conflict);
+      nbf += std::size_t(!conflict & !(m & MARK_CONFLICT));
     }
   }
   conflict_cells_.resize(nq);
   boundary_facets_.resize(nbf);
+  counters_.insphere_calls += fast_sphere;
+  counters_.power_calls += fast_power;
 }
 
 // ---- star of the conflict region -------------------------------------------------------------
@@ -362,14 +368,23 @@ void Triangulation3::star_conflict_region_(Index v) {
   const std::size_t nf = boundary_facets_.size();
   const Index* const bf = boundary_facets_.data();
 
-  // (1) Boundary vertices get small local ids (vertex_tag_, NONE between operations) used to
-  // link the new cells in (5). The new cell of boundary facet 4c+k is c with v_k := v (same
-  // local numbering, hence positive: v is on v_k's side of facet k). It is written to a fresh
-  // cell (the free list: mostly the cells the previous insertion destroyed, still in cache), so
-  // the destroyed cells stay intact until the end and are read in place: no scratch copy.
-  if (tagged_.size() < 3 * nf + 1) tagged_.resize(3 * nf + 1);
+  // (1) Boundary vertices get small local ids used to link the new cells in (5). The new cell
+  // of boundary facet 4c+k is c with v_k := v (same local numbering, hence positive: v is on
+  // v_k's side of facet k). It is written to a fresh cell (the free list: mostly the cells the
+  // previous insertion destroyed, still in cache), so the destroyed cells stay intact until the
+  // end and are read in place: no scratch copy.
+  // Occurrence o = 3i+t is vertex FACET_VERTEX[k][t] of boundary facet i (the order (5) reads).
+  // Pass A (backwards, stores only) leaves in vertex_tag_ the first occurrence of each vertex;
+  // pass B reads it back: o is a vertex's first occurrence iff it reads itself, and takes the
+  // next local id, the later ones copy it. No load depends on a store of the same pass, so the
+  // passes run at throughput (a read-modify-write of the tags in one pass is a serial chain of
+  // store-to-load forwardings, which dominated the star). vertex_tag_ is NONE between operations.
+  if (tagged_.size() < 12 * nf + 1) tagged_.resize(12 * nf + 1);
   Index* const vt = vertex_tag_.data();
-  Index* const tg = tagged_.data();
+  Index* const occ = tagged_.data();           // [0, 3nf): vertex of occurrence o
+  Index* const lid = occ + 3 * nf;             // [3nf, 6nf): local id of occurrence o
+  Index* const cid = occ + 6 * nf;             // [6nf, 9nf): local id given at first occurrence o
+  Index* const tg = occ + 9 * nf;              // [9nf, 12nf]: local id -> vertex
   Index inf_tag = NONE;
   Index ntag = 0;
   auto tag_slot = [&](Index u) -> Index& { return u == INFINITE_VERTEX ? inf_tag : vt[u]; };
@@ -377,17 +392,19 @@ void Triangulation3::star_conflict_region_(Index v) {
     const Index* const cvx = cell_vertex_.data();
     for (std::size_t i = 0; i < nf; ++i) {
       const Index* src = cvx + 4 * (bf[i] >> 2);
-      const int k = int(bf[i] & 3u);
-      for (int j = 0; j < 4; ++j) {
-        if (j == k) continue;
-        // Branch-free: whether a vertex is new here is unpredictable.
-        Index& t = tag_slot(src[j]);
-        const Index old = t;
-        const bool fresh = old == NONE;
-        t = fresh ? ntag : old;
-        tg[ntag] = src[j];
-        ntag += Index(fresh);
-      }
+      const int* fv = FACET_VERTEX[bf[i] & 3u];
+      occ[3 * i] = src[fv[0]];
+      occ[3 * i + 1] = src[fv[1]];
+      occ[3 * i + 2] = src[fv[2]];
+    }
+    for (std::size_t o = 3 * nf; o-- > 0;) tag_slot(occ[o]) = Index(o);
+    for (std::size_t o = 0; o < 3 * nf; ++o) {
+      const Index u = occ[o];
+      const Index r = tag_slot(u);
+      cid[o] = ntag;
+      tg[ntag] = u;
+      ntag += Index(r == Index(o));
+      lid[o] = cid[r];
     }
   }
   const std::size_t nb = ntag;
@@ -414,13 +431,13 @@ void Triangulation3::star_conflict_region_(Index v) {
 
   // (4) Allocate the new cells (may grow the cell arrays: pointers are taken after this).
   created_cells_.resize(nf);
-  for (std::size_t i = 0; i < nf; ++i) {
-    if (!free_cells_.empty()) [[likely]] {
-      created_cells_[i] = free_cells_.back();
-      free_cells_.pop_back();
-    } else {
-      created_cells_[i] = new_cell_();
-    }
+  {
+    // Popped from the top of the free list in one go (same order as one pop per cell).
+    const std::size_t take = std::min(nf, free_cells_.size());
+    std::reverse_copy(free_cells_.end() - std::ptrdiff_t(take), free_cells_.end(),
+                      created_cells_.begin());
+    free_cells_.resize(free_cells_.size() - take);
+    for (std::size_t i = take; i < nf; ++i) created_cells_[i] = new_cell_();
   }
   Index* const cvx = cell_vertex_.data();
   Index* const cnb = cell_neighbor_.data();
@@ -462,10 +479,9 @@ void Triangulation3::star_conflict_region_(Index v) {
     if (edge_matrix_.size() < nb * nb) edge_matrix_.resize(nb * nb);
     Index* const em = edge_matrix_.data();
     for (std::size_t i = 0; i < nf; ++i) {
-      const Index* cv = write_cell(i);
-      const int k = int(bf[i] & 3u);
-      const int* fv = FACET_VERTEX[k];
-      const Index t0 = tag_slot(cv[fv[0]]), t1 = tag_slot(cv[fv[1]]), t2 = tag_slot(cv[fv[2]]);
+      write_cell(i);
+      const int* fv = FACET_VERTEX[bf[i] & 3u];
+      const Index t0 = lid[3 * i], t1 = lid[3 * i + 1], t2 = lid[3 * i + 2];
       const Index base = 4 * ids[i];
       // facet fv[0] rests on edge fv[1] -> fv[2], facet fv[1] on fv[2] -> fv[0], ...
       em[t1 * nb + t2] = base + Index(fv[0]);
@@ -473,11 +489,9 @@ void Triangulation3::star_conflict_region_(Index v) {
       em[t0 * nb + t1] = base + Index(fv[2]);
     }
     for (std::size_t i = 0; i < nf; ++i) {
-      const Index id = ids[i];
-      const Index* cv = cvx + 4 * id;
-      Index* cn = cnb + 4 * id;
+      Index* cn = cnb + 4 * ids[i];
       const int* fv = FACET_VERTEX[bf[i] & 3u];
-      const Index t0 = tag_slot(cv[fv[0]]), t1 = tag_slot(cv[fv[1]]), t2 = tag_slot(cv[fv[2]]);
+      const Index t0 = lid[3 * i], t1 = lid[3 * i + 1], t2 = lid[3 * i + 2];
       cn[fv[0]] = em[t2 * nb + t1];
       cn[fv[1]] = em[t0 * nb + t2];
       cn[fv[2]] = em[t1 * nb + t0];

@@ -331,8 +331,9 @@ class Triangulation3 {
   std::vector<EdgeSlot> edge_table_;     ///< edge -> facet, for huge cavities
   std::vector<Index> edge_matrix_;       ///< directed local edge -> facet, nb x nb
   std::vector<Index> vertex_tag_;        ///< per vertex slot: local id during a star, else NONE
-  std::vector<Index> tagged_;            ///< vertices tagged by the current star (a buffer:
-                                         ///< only grows, its size is not the tag count)
+  std::vector<Index> tagged_;            ///< scratch of the star's vertex tagging (occurrences,
+                                         ///< local ids, tagged vertices; see star step (1)):
+                                         ///< only grows, its size is not the tag count
 
   /// Batch mode: star_conflict_region_ records vertex_cell_ only for the new vertex; I3 is
   /// restored by rebuild_vertex_cells_() at the end of the batch.
