@@ -313,6 +313,23 @@ void SurfaceOracle::check_self_intersections() const {
   }
 }
 
+int SurfaceOracle::crossing_weight(const Point3& p, const Point3& q, Index t, Sign s1,
+                                   bool& degenerate) const {
+  const auto& V = surface_.vertices;
+  const auto& T = surface_.triangles;
+  const Point3 &a = V[T[t][0]], &b = V[T[t][1]], &c = V[T[t][2]];
+  const Sign o1 = orient3d(p, q, a, b), o2 = orient3d(p, q, b, c), o3 = orient3d(p, q, c, a);
+  const bool pos = o1 == Sign::POSITIVE || o2 == Sign::POSITIVE || o3 == Sign::POSITIVE;
+  const bool neg = o1 == Sign::NEGATIVE || o2 == Sign::NEGATIVE || o3 == Sign::NEGATIVE;
+  if (pos && neg) return 0;  // misses
+  if (o1 == Sign::ZERO || o2 == Sign::ZERO || o3 == Sign::ZERO) {
+    degenerate = true;  // through an edge or a vertex
+    return 0;
+  }
+  // Leaving through the back (p behind the outward normal) counts +1.
+  return (s1 == Sign::NEGATIVE ? 1 : -1) * orientation_[std::size_t(component_[t])];
+}
+
 int SurfaceOracle::winding(const Point3& p) const {
   // Outside the (exact) vertex box nothing encloses p; this also keeps the far point of the ray
   // beyond the box for every p tested below (far_ > the box diagonal).
@@ -372,17 +389,8 @@ int SurfaceOracle::winding(const Point3& p) const {
         return false;
       }
       if (s1 == Sign::ZERO || s1 == s2) return true;  // p on the plane: leaves it, no crossing
-      const Sign o1 = orient3d(p, q, a, b), o2 = orient3d(p, q, b, c), o3 = orient3d(p, q, c, a);
-      const bool pos = o1 == Sign::POSITIVE || o2 == Sign::POSITIVE || o3 == Sign::POSITIVE;
-      const bool neg = o1 == Sign::NEGATIVE || o2 == Sign::NEGATIVE || o3 == Sign::NEGATIVE;
-      if (pos && neg) return true;  // misses
-      if (o1 == Sign::ZERO || o2 == Sign::ZERO || o3 == Sign::ZERO) {
-        degenerate = true;  // through an edge or a vertex
-        return false;
-      }
-      // Leaving through the back (p behind the outward normal) counts +1.
-      w += (s1 == Sign::NEGATIVE ? 1 : -1) * orientation_[std::size_t(component_[t])];
-      return true;
+      w += crossing_weight(p, q, t, s1, degenerate);
+      return !degenerate;
     });
     if (on_surface) {
       inward = true;
@@ -426,16 +434,8 @@ int SurfaceOracle::label_near(const Point3& p, const Point3& q, int label_q) con
       degenerate = segment_triangle(p, q, a, b, c) != SegmentTriangle::Disjoint;
       return !degenerate;
     }
-    const Sign o1 = orient3d(p, q, a, b), o2 = orient3d(p, q, b, c), o3 = orient3d(p, q, c, a);
-    const bool pos = o1 == Sign::POSITIVE || o2 == Sign::POSITIVE || o3 == Sign::POSITIVE;
-    const bool neg = o1 == Sign::NEGATIVE || o2 == Sign::NEGATIVE || o3 == Sign::NEGATIVE;
-    if (pos && neg) return true;  // misses
-    if (o1 == Sign::ZERO || o2 == Sign::ZERO || o3 == Sign::ZERO) {
-      degenerate = true;  // through an edge or a vertex
-      return false;
-    }
-    w += (s1 == Sign::NEGATIVE ? 1 : -1) * orientation_[std::size_t(component_[t])];
-    return true;
+    w += crossing_weight(p, q, t, s1, degenerate);
+    return !degenerate;
   });
   return degenerate ? winding(p) : label_q + w;
 }

@@ -9,6 +9,18 @@
 
 using namespace tessera;
 
+namespace {
+// [-0.5, 0.5]^3 as 12 outward triangles (the OFF file that caught the cube bugs).
+TriangleSurface axis_aligned_cube() {
+  TriangleSurface cube;
+  for (int i = 0; i < 8; ++i)
+    cube.vertices.push_back({(i & 1) ? 0.5 : -0.5, (i & 2) ? 0.5 : -0.5, (i & 4) ? 0.5 : -0.5});
+  cube.triangles = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+                    {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+  return cube;
+}
+}  // namespace
+
 TEST_CASE("mesher regression: octahedron_planar_faces_infinite_circumcenter") {
   // Refinement points on the exactly planar faces of a polyhedron made a thin cell whose
   // double-precision circumcenter was infinite; the dual segment handed to the oracle then
@@ -37,11 +49,7 @@ TEST_CASE("mesher regression: octahedron_planar_faces_infinite_circumcenter") {
 // surface oracle's inside ray left through the nearest face of the bounding box, every
 // circumcenter lying exactly on a face was labelled outside and the mesh came out empty.
 TEST_CASE("mesher regressions: axis-aligned cube (boundary points, flat cells)") {
-  TriangleSurface cube;
-  for (int i = 0; i < 8; ++i)
-    cube.vertices.push_back({(i & 1) ? 0.5 : -0.5, (i & 2) ? 0.5 : -0.5, (i & 4) ? 0.5 : -0.5});
-  cube.triangles = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
-                    {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+  const TriangleSurface cube = axis_aligned_cube();
   const oracles::SurfaceOracle oracle(cube);
   CHECK(oracle.label({0, 0, 0.5}) == 1);  // on a face: the closed inside
   CHECK(oracle.label({0.5, 0.5, 0}) == 1);
@@ -75,11 +83,7 @@ TEST_CASE("mesher regressions: axis-aligned cube (boundary points, flat cells)")
 // 1.2 M vertices in the time budget for the volume. Now: the expected sample (about
 // area / (s^2 sqrt 3 / 4 ... ) vertices), manifold, and the volume of the cube.
 TEST_CASE("mesher regression: axis_aligned_cube_ulp_off_face_samples") {
-  TriangleSurface cube;
-  for (int i = 0; i < 8; ++i)
-    cube.vertices.push_back({(i & 1) ? 0.5 : -0.5, (i & 2) ? 0.5 : -0.5, (i & 4) ? 0.5 : -0.5});
-  cube.triangles = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
-                    {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+  const TriangleSurface cube = axis_aligned_cube();
   const oracles::SurfaceOracle oracle(cube);
   for (const double s : {0.05, 0.04}) {
     CAPTURE(s);

@@ -38,6 +38,7 @@
 #include <vector>
 
 #include "tessera/common/mesh_data.h"
+#include "tessera/kernel/sign.h"
 #include "tessera/oracles/aabb_tree.h"
 #include "tessera/oracles/oracle.h"
 
@@ -98,6 +99,11 @@ class SurfaceOracle final : public Oracle {
   void check_self_intersections() const;
   /// Winding number of p (see label()); never fails (re-shoots on degeneracy).
   int winding(const Point3& p) const;
+  // Segment pq, p and q strictly on opposite sides (s1: p's) of triangle t's plane: the change
+  // of the winding number from q to p through t (0 when it misses t); a contact at an edge or a
+  // vertex sets `degenerate` and returns 0.
+  int crossing_weight(const Point3& p, const Point3& q, Index t, Sign s1,
+                      bool& degenerate) const;
   // intersect() and intersect_from(): label_a, when given, is label(a).
   std::optional<Intersection> first_hit(const Point3& a, const Point3& b, const int* label_a) const;
 
