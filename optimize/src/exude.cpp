@@ -28,30 +28,23 @@ PassReport exude(Relocator& r, const ExudeOptions& opt) {
   std::vector<double> nearest(dt.vertex_capacity(), 0.0);
   for (Index v = 0; v < dt.vertex_capacity(); ++v)
     if (dt.is_vertex(v)) nearest[v] = r.shortest_edge(v);
-  sliver_rounds(r, opt.bound_deg, opt.max_rounds, opt.max_seconds, t0, [&](const Sliver& s) {
-    Index verts[4];
-    for (int k = 0; k < 4; ++k) verts[k] = dt.vertex(s.cell, k);
-    bool done = false;
-    for (int k = 0; k < 4 && !done; ++k) {
-      const Index v = verts[k];
-      if (rc.vertex_kind(v) == refine::VertexKind::Far) continue;
-      const double n = v < nearest.size() ? nearest[v] : 0.0;
-      if (!(n > 0) || !std::isfinite(n)) continue;
-      const double wmax = opt.alpha * opt.alpha * n * n;
-      const double w0 = dt.weight(v);
-      double best_w = w0, best = -1;
-      for (int i = 1; i <= opt.steps; ++i) {
-        const double w = wmax * double(i) / double(opt.steps);
-        if (w == w0) continue;
-        double m = 0;
-        if (r.try_weight(v, w, {Acceptance::Mode::improve, 0}, /*keep=*/false, &m) && m > best) {
-          best = m;
-          best_w = w;
-        }
+  sliver_rounds(r, opt.bound_deg, opt.max_rounds, opt.max_seconds, t0, [&](Index v) {
+    if (rc.vertex_kind(v) == refine::VertexKind::Far) return false;
+    const double n = v < nearest.size() ? nearest[v] : 0.0;
+    if (!(n > 0) || !std::isfinite(n)) return false;
+    const double wmax = opt.alpha * opt.alpha * n * n;
+    const double w0 = dt.weight(v);
+    double best_w = w0, best = -1;
+    for (int i = 1; i <= opt.steps; ++i) {
+      const double w = wmax * double(i) / double(opt.steps);
+      if (w == w0) continue;
+      double m = 0;
+      if (r.try_weight(v, w, {Acceptance::Mode::improve, 0}, /*keep=*/false, &m) && m > best) {
+        best = m;
+        best_w = w;
       }
-      if (best_w != w0) done = r.try_weight(v, best_w, {Acceptance::Mode::improve, 0});
     }
-    return done;
+    return best_w != w0 && r.try_weight(v, best_w, {Acceptance::Mode::improve, 0});
   }, rep);
   rep.min_dihedral_after = r.global_min_dihedral();
   rep.counters = r.counters;

@@ -72,36 +72,30 @@ PassReport perturb(Relocator& r, const PerturbOptions& opt) {
   std::normal_distribution<double> gauss(0.0, 1.0);
   const auto& dt = r.triangulation();
   std::vector<Index> star;
-  sliver_rounds(r, opt.bound_deg, opt.max_rounds, opt.max_seconds, t0, [&](const Sliver& s) {
-    Index verts[4];
-    for (int k = 0; k < 4; ++k) verts[k] = dt.vertex(s.cell, k);
-    bool done = false;
-    for (int k = 0; k < 4 && !done; ++k) {
-      const Index v = verts[k];
-      const VertexRole role = r.role(v);
-      if (role == VertexRole::Fixed || (role == VertexRole::Surface && !opt.move_surface)) continue;
-      const double h = r.shortest_edge(v);
-      if (!(h > 0) || !std::isfinite(h)) continue;
-      dt.incident_cells(v, star);
-      const Point3 p = dt.point(v);
-      // Gradient of the star's smallest dihedral angle, central differences.
-      const double d = 1e-3 * h;
-      Point3 g{0, 0, 0};
-      for (int i = 0; i < 3; ++i) {
-        Point3 e{0, 0, 0};
-        e[std::size_t(i)] = d;
-        const double f = star_min_at(r, star, v, p + e) - star_min_at(r, star, v, p - e);
-        g[std::size_t(i)] = f / (2 * d);
-      }
-      const double gl = norm(g);
-      if (gl > 0 && std::isfinite(gl)) done = try_direction(r, v, role, (1.0 / gl) * g, h);
-      for (int t = 0; t < opt.random_tries && !done; ++t) {
-        Point3 dir{gauss(rng), gauss(rng), gauss(rng)};
-        const double l = norm(dir);
-        if (l > 0) done = try_direction(r, v, role, (1.0 / l) * dir, h);
-      }
+  sliver_rounds(r, opt.bound_deg, opt.max_rounds, opt.max_seconds, t0, [&](Index v) {
+    const VertexRole role = r.role(v);
+    if (role == VertexRole::Fixed || (role == VertexRole::Surface && !opt.move_surface)) return false;
+    const double h = r.shortest_edge(v);
+    if (!(h > 0) || !std::isfinite(h)) return false;
+    dt.incident_cells(v, star);
+    const Point3 p = dt.point(v);
+    // Gradient of the star's smallest dihedral angle, central differences.
+    const double d = 1e-3 * h;
+    Point3 g{0, 0, 0};
+    for (int i = 0; i < 3; ++i) {
+      Point3 e{0, 0, 0};
+      e[std::size_t(i)] = d;
+      const double f = star_min_at(r, star, v, p + e) - star_min_at(r, star, v, p - e);
+      g[std::size_t(i)] = f / (2 * d);
     }
-    return done;
+    const double gl = norm(g);
+    if (gl > 0 && std::isfinite(gl) && try_direction(r, v, role, (1.0 / gl) * g, h)) return true;
+    for (int t = 0; t < opt.random_tries; ++t) {
+      Point3 dir{gauss(rng), gauss(rng), gauss(rng)};
+      const double l = norm(dir);
+      if (l > 0 && try_direction(r, v, role, (1.0 / l) * dir, h)) return true;
+    }
+    return false;
   }, rep);
   rep.min_dihedral_after = r.global_min_dihedral();
   rep.counters = r.counters;

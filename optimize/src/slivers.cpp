@@ -25,7 +25,7 @@ bool sliver_alive(const Relocator& r, const Sliver& s) {
 
 void sliver_rounds(const Relocator& r, double bound_deg, int max_rounds, double max_seconds,
                    std::chrono::steady_clock::time_point t0,
-                   const std::function<bool(const Sliver&)>& improve, PassReport& rep) {
+                   const std::function<bool(Index)>& improve, PassReport& rep) {
   auto elapsed = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   };
@@ -43,7 +43,14 @@ void sliver_rounds(const Relocator& r, double bound_deg, int max_rounds, double 
         rep.stop = "time limit";
         return;
       }
-      if (sliver_alive(r, s) && improve(s)) ++improved;
+      if (!sliver_alive(r, s)) continue;
+      Index verts[4];
+      for (int k = 0; k < 4; ++k) verts[k] = r.triangulation().vertex(s.cell, k);
+      for (Index v : verts)
+        if (improve(v)) {
+          ++improved;
+          break;
+        }
     }
     if (improved == 0) {
       rep.stop = "done";

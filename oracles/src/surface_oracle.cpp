@@ -76,30 +76,24 @@ Point3 crossing_point(const Point3& a, const Point3& b, double t, const Point3* 
   return x;
 }
 
-// The feature of triangle pqr that segment ab (not in its plane, meeting it) goes through,
-// decided exactly: its vertices are written to f, their number returned (3: the open triangle).
-int contact_feature(const Point3& a, const Point3& b, const Point3& p, const Point3& q,
-                    const Point3& r, const Point3** f) {
-  const Point3* v[3] = {&p, &q, &r};
+// The feature of a triangle that a segment meeting it (not in its plane) goes through, from the
+// exact signs o[k] of the segment against its edges k = (v_k, v_k+1): its local vertices are
+// written to f, their number returned (3: the open triangle, 2: an edge, 1: a vertex).
+int contact_feature(const Sign o[3], int f[3]) {
   int zeros = 0, last = -1;
   for (int k = 0; k < 3; ++k)
-    if (orient3d(a, b, *v[k], *v[(k + 1) % 3]) == Sign::ZERO) ++zeros, last = k;
-  if (zeros == 0) {
-    f[0] = &p, f[1] = &q, f[2] = &r;
-    return 3;
-  }
+    if (o[k] == Sign::ZERO) ++zeros, last = k;
   if (zeros == 1) {
-    f[0] = v[last], f[1] = v[(last + 1) % 3];
+    f[0] = last, f[1] = (last + 1) % 3;
     return 2;
   }
-  // Two edges through the contact: their common vertex (edges k, k+1 share vertex k+1).
-  for (int k = 0; k < 3; ++k)
-    if (orient3d(a, b, *v[k], *v[(k + 1) % 3]) == Sign::ZERO &&
-        orient3d(a, b, *v[(k + 1) % 3], *v[(k + 2) % 3]) == Sign::ZERO) {
-      f[0] = v[(k + 1) % 3];
-      return 1;
-    }
-  f[0] = &p, f[1] = &q, f[2] = &r;
+  if (zeros == 2)  // two edges through the contact: edges k and k + 1 share vertex k + 1
+    for (int k = 0; k < 3; ++k)
+      if (o[k] == Sign::ZERO && o[(k + 1) % 3] == Sign::ZERO) {
+        f[0] = (k + 1) % 3;
+        return 1;
+      }
+  f[0] = 0, f[1] = 1, f[2] = 2;
   return 3;
 }
 
@@ -326,6 +320,10 @@ int SurfaceOracle::crossing_weight(const Point3& p, const Point3& q, Index t, Si
     degenerate = true;  // through an edge or a vertex
     return 0;
   }
+  return side_weight(t, s1);
+}
+
+int SurfaceOracle::side_weight(Index t, Sign s1) const {
   // Leaving through the back (p behind the outward normal) counts +1.
   return (s1 == Sign::NEGATIVE ? 1 : -1) * orientation_[std::size_t(component_[t])];
 }
@@ -493,10 +491,16 @@ std::optional<Intersection> SurfaceOracle::first_hit(const Point3& a, const Poin
   Intersection r;
   r.t = best;
   {
+    const Point3* v[3] = {&V[T[best_tri][0]], &V[T[best_tri][1]], &V[T[best_tri][2]]};
     const Point3* f[3];
-    const int n = best > 0.0 && best < 1.0
-                      ? contact_feature(a, b, V[T[best_tri][0]], V[T[best_tri][1]], V[T[best_tri][2]], f)
-                      : 0;
+    int n = 0;
+    if (best > 0.0 && best < 1.0) {
+      const Sign o[3] = {orient3d(a, b, *v[0], *v[1]), orient3d(a, b, *v[1], *v[2]),
+                         orient3d(a, b, *v[2], *v[0])};
+      int local[3];
+      n = contact_feature(o, local);
+      for (int i = 0; i < n; ++i) f[i] = v[local[i]];
+    }
     r.point = crossing_point(a, b, best, f, n);
   }
   r.primitive = best_tri;
@@ -505,10 +509,8 @@ std::optional<Intersection> SurfaceOracle::first_hit(const Point3& a, const Poin
   if (best_proper) {
     // Through the open triangle of a surface without self-intersections: the winding number
     // changes by its component's orientation, with the sign winding() gives the crossing.
-    const Point3 &p = V[T[best_tri][0]], &q = V[T[best_tri][1]], &s = V[T[best_tri][2]];
-    const int delta = (orient3d(p, q, s, a) == Sign::NEGATIVE ? 1 : -1) *
-                      orientation_[std::size_t(component_[best_tri])];
-    r.label_after = r.label_before - delta;
+    const Sign sa = orient3d(V[T[best_tri][0]], V[T[best_tri][1]], V[T[best_tri][2]], a);
+    r.label_after = r.label_before - side_weight(best_tri, sa);
     return r;
   }
   // The label just past the hit: at the middle of the hit and the next distinct hit (or b).
@@ -550,24 +552,16 @@ std::size_t SurfaceOracle::intersect_all(const Point3& a, const Point3& b, Inter
       const bool pos = o[0] == Sign::POSITIVE || o[1] == Sign::POSITIVE || o[2] == Sign::POSITIVE;
       const bool neg = o[0] == Sign::NEGATIVE || o[1] == Sign::NEGATIVE || o[2] == Sign::NEGATIVE;
       if (pos && neg) return true;
-      const Index ev[3][2] = {{i0, i1}, {i1, i2}, {i2, i0}};
-      int zeros = 0, last = -1;
-      for (int k = 0; k < 3; ++k)
-        if (o[k] == Sign::ZERO) {
-          ++zeros;
-          last = k;
-        }
-      if (zeros == 0) {
+      const Index iv[3] = {i0, i1, i2};
+      int local[3];
+      const int nf = contact_feature(o, local);
+      if (nf == 3) {
         h.k1 = tri;
-      } else if (zeros == 1) {
-        h.k1 = std::min(ev[last][0], ev[last][1]);
-        h.k2 = std::max(ev[last][0], ev[last][1]);
+      } else if (nf == 2) {
+        h.k1 = std::min(iv[local[0]], iv[local[1]]);
+        h.k2 = std::max(iv[local[0]], iv[local[1]]);
       } else {
-        // Two edges through the contact: their common vertex.
-        const int e0 = o[0] == Sign::ZERO ? 0 : 1;
-        const int e1 = o[2] == Sign::ZERO ? 2 : 1;
-        const Index v = (e0 == 0 && e1 == 1) ? i1 : ((e0 == 1 && e1 == 2) ? i2 : i0);
-        h.k1 = h.k2 = v;
+        h.k1 = h.k2 = iv[local[0]];
       }
       const Point3 nrm = cross(q - p, r - p);
       const double den = dot(nrm, d);

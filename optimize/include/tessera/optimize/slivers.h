@@ -28,12 +28,14 @@ std::vector<Sliver> collect_slivers(const Relocator& r, double bound_deg);
 bool sliver_alive(const Relocator& r, const Sliver& s);
 
 /// The rounds shared by perturbation and exudation: up to `max_rounds` sweeps over the slivers
-/// below `bound_deg` (worst first), calling `improve` on every sliver still alive. Stops with
+/// below `bound_deg` (worst first); for every sliver still alive, `improve(v)` is called on its
+/// four vertices in turn (read before the first attempt: a refused change is undone, but cell ids
+/// may differ) until one returns true, which counts the sliver as improved. Stops with
 /// rep.stop = "done" when no sliver is left or a round improved none, "time limit" once
 /// `max_seconds` (> 0) have passed since `t0`, else "iteration limit"; counts rounds in
 /// rep.iterations.
 void sliver_rounds(const Relocator& r, double bound_deg, int max_rounds, double max_seconds,
                    std::chrono::steady_clock::time_point t0,
-                   const std::function<bool(const Sliver&)>& improve, PassReport& rep);
+                   const std::function<bool(Index)>& improve, PassReport& rep);
 
 }  // namespace tessera::optimize

@@ -104,6 +104,8 @@ class SurfaceOracle final : public Oracle {
   // vertex sets `degenerate` and returns 0.
   int crossing_weight(const Point3& p, const Point3& q, Index t, Sign s1,
                       bool& degenerate) const;
+  // Winding number on side s1 (non-zero) of triangle t minus that on its other side.
+  int side_weight(Index t, Sign s1) const;
   // intersect() and intersect_from(): label_a, when given, is label(a).
   std::optional<Intersection> first_hit(const Point3& a, const Point3& b, const int* label_a) const;
 
