@@ -3,10 +3,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <string>
 
 #include "tessera/common/error.h"
+#include "tessera/oracles/label_components.h"
 
 namespace tessera::oracles {
 
@@ -56,6 +58,10 @@ LabelImageOracle::LabelImageOracle(LabelImage image, const LabelImageOptions& op
   for (int l = 1; l <= 46340; ++l)
     if (seen[std::size_t(l)]) labels_.push_back(l);
   if (labels_.empty()) throw InvalidInput("nothing to mesh: image has no nonzero label");
+  // Compact copy for the lookups (a quarter or half of the memory traffic of int32 labels).
+  if (labels_.back() < 256) lab8_.assign(image_.labels.begin(), image_.labels.end());
+  else lab16_.assign(image_.labels.begin(), image_.labels.end());
+  for (std::size_t i = 0; i < 3; ++i) inv_spacing_[i] = 1.0 / image_.spacing[i];
   for (std::size_t i = 0; i < 3; ++i) {
     box_.lo[i] = image_.origin[i] - 0.5 * image_.spacing[i];
     box_.hi[i] = image_.origin[i] + (double(d[i]) - 0.5) * image_.spacing[i];
@@ -67,53 +73,114 @@ int LabelImageOracle::label(const Point3& p) const {
   return options_.interpolation == LabelInterpolation::Trilinear ? trilinear_label(p) : nearest_label(p);
 }
 
-int LabelImageOracle::trilinear_label(const Point3& p) const {
-  long i0[3];
-  double f[3];
-  for (std::size_t i = 0; i < 3; ++i) {
-    const double u = (p[i] - image_.origin[i]) / image_.spacing[i];  // voxel centres at integers
-    if (!(u > -1.0 && u < double(image_.dims[i]))) return 0;  // also rejects NaN
-    const double fl = std::floor(u);
-    i0[i] = long(fl);
-    f[i] = u - fl;
-  }
-  // Interior cells (the common case): the eight corner labels by strides; one label, no weights.
-  const auto& dm = image_.dims;
-  if (i0[0] >= 0 && i0[1] >= 0 && i0[2] >= 0 && i0[0] + 1 < long(dm[0]) && i0[1] + 1 < long(dm[1]) &&
-      i0[2] + 1 < long(dm[2])) {
-    const std::size_t sy = dm[0], sz = dm[0] * dm[1];
-    const std::int32_t* v = image_.labels.data() + image_.index(std::size_t(i0[0]), std::size_t(i0[1]), std::size_t(i0[2]));
-    const std::int32_t l[8] = {v[0], v[1], v[sy], v[sy + 1], v[sz], v[sz + 1], v[sz + sy], v[sz + sy + 1]};
-    if (l[0] == l[1] && l[0] == l[2] && l[0] == l[3] && l[0] == l[4] && l[0] == l[5] && l[0] == l[6] &&
-        l[0] == l[7])
-      return l[0];
-  }
+namespace {
+
+// The label of largest total weight among 8 corners (ties: the smaller label).
+inline int max_weight_label(const int l[8], const double w[8]) {
   int labs[8];
   double wsum[8];
   int n = 0;
   for (int c = 0; c < 8; ++c) {
-    double w = 1.0;
-    long idx[3];
-    bool in = true;
-    for (std::size_t i = 0; i < 3; ++i) {
-      const int bit = (c >> i) & 1;
-      idx[i] = i0[i] + bit;
-      w *= bit ? f[i] : 1.0 - f[i];
-      in = in && idx[i] >= 0 && idx[i] < long(image_.dims[i]);
-    }
-    const int l = in ? int(image_.at(std::size_t(idx[0]), std::size_t(idx[1]), std::size_t(idx[2]))) : 0;
     int k = 0;
-    while (k < n && labs[k] != l) ++k;
+    while (k < n && labs[k] != l[c]) ++k;
     if (k == n) {
-      labs[n] = l;
+      labs[n] = l[c];
       wsum[n++] = 0.0;
     }
-    wsum[k] += w;
+    wsum[k] += w[c];
   }
   int best = 0;
   for (int k = 1; k < n; ++k)
     if (wsum[k] > wsum[best] || (wsum[k] == wsum[best] && labs[k] < labs[best])) best = k;
   return labs[best];
+}
+
+}  // namespace
+
+namespace {
+
+// The label of a mixed cell from its 8 corner labels and weights: two labels by sums in corner
+// order (the same sums and tie rule as max_weight_label), else max_weight_label.
+inline int mixed_label(const int l[8], const double w[8]) {
+  int lb = l[0];
+  bool two = true;
+  for (int c = 1; c < 8; ++c) {
+    if (l[c] == l[0]) continue;
+    if (lb == l[0]) lb = l[c];
+    two = two && l[c] == lb;
+  }
+  if (!two) return max_weight_label(l, w);
+  double wa = 0.0, wb = 0.0;
+  for (int c = 0; c < 8; ++c) {
+    const bool is_a = l[c] == l[0];
+    wa += is_a ? w[c] : 0.0;
+    wb += is_a ? 0.0 : w[c];
+  }
+  return (wb > wa || (wb == wa && lb < l[0])) ? lb : l[0];
+}
+
+}  // namespace
+
+template <class T>
+int LabelImageOracle::trilinear_label_in(const T* lab, const Point3& p) const {
+  long i0[3];
+  double f[3];
+  for (std::size_t i = 0; i < 3; ++i) {
+    // Voxel centres at integers. A product by the reciprocal spacing and a floor by truncation:
+    // the division and libm's floor (no SSE4.1 in the baseline ISA) were the critical path.
+    const double u = (p[i] - image_.origin[i]) * inv_spacing_[i];
+    if (!(u > -1.0 && u < double(image_.dims[i]))) return 0;  // also rejects NaN
+    const long t = long(u);
+    i0[i] = t - long(double(t) > u);
+    f[i] = u - double(i0[i]);
+  }
+  const auto& dm = image_.dims;
+  int l[8];
+  const bool interior = i0[0] >= 0 && i0[1] >= 0 && i0[2] >= 0 && i0[0] + 1 < long(dm[0]) &&
+                        i0[1] + 1 < long(dm[1]) && i0[2] + 1 < long(dm[2]);
+  if (interior) {
+    // Interior cells (the common case): the eight corner labels by strides.
+    const std::size_t sy = dm[0], sz = dm[0] * dm[1];
+    const T* v = lab + image_.index(std::size_t(i0[0]), std::size_t(i0[1]), std::size_t(i0[2]));
+    if constexpr (sizeof(T) == 1) {
+      // The eight bytes in one word (corner c in byte c): the uniform test is one comparison,
+      // and no array is stored and reloaded on the way.
+      std::uint16_t r[4];
+      std::memcpy(&r[0], v, 2);
+      std::memcpy(&r[1], v + sy, 2);
+      std::memcpy(&r[2], v + sz, 2);
+      std::memcpy(&r[3], v + sz + sy, 2);
+      const std::uint64_t x = std::uint64_t(r[0]) | std::uint64_t(r[1]) << 16 |
+                              std::uint64_t(r[2]) << 32 | std::uint64_t(r[3]) << 48;
+      const std::uint64_t l0 = x & 0xff;
+      if (x == l0 * 0x0101010101010101ULL) return int(l0);  // one label, no weights
+      for (int c = 0; c < 8; ++c) l[c] = int((x >> (8 * c)) & 0xff);
+    } else {
+      l[0] = v[0], l[1] = v[1], l[2] = v[sy], l[3] = v[sy + 1];
+      l[4] = v[sz], l[5] = v[sz + 1], l[6] = v[sz + sy], l[7] = v[sz + sy + 1];
+      if (l[0] == l[1] && l[0] == l[2] && l[0] == l[3] && l[0] == l[4] && l[0] == l[5] &&
+          l[0] == l[6] && l[0] == l[7])
+        return l[0];
+    }
+  } else {
+    for (int c = 0; c < 8; ++c) {  // corners outside the image count as label 0
+      long idx[3];
+      bool in = true;
+      for (std::size_t i = 0; i < 3; ++i) {
+        idx[i] = i0[i] + ((c >> i) & 1);
+        in = in && idx[i] >= 0 && idx[i] < long(dm[i]);
+      }
+      l[c] = in ? int(lab[image_.index(std::size_t(idx[0]), std::size_t(idx[1]), std::size_t(idx[2]))]) : 0;
+    }
+  }
+  double w[8];
+  const double gx[2] = {1.0 - f[0], f[0]}, gy[2] = {1.0 - f[1], f[1]}, gz[2] = {1.0 - f[2], f[2]};
+  for (int c = 0; c < 8; ++c) w[c] = gx[c & 1] * gy[(c >> 1) & 1] * gz[(c >> 2) & 1];
+  return mixed_label(l, w);
+}
+
+int LabelImageOracle::trilinear_label(const Point3& p) const {
+  return lab8_.empty() ? trilinear_label_in(lab16_.data(), p) : trilinear_label_in(lab8_.data(), p);
 }
 
 int LabelImageOracle::nearest_label(const Point3& p) const {
@@ -123,7 +190,7 @@ int LabelImageOracle::nearest_label(const Point3& p) const {
     if (!(u >= 0) || !(u < double(image_.dims[i]))) return 0;
     idx[i] = std::size_t(u);
   }
-  return image_.at(idx[0], idx[1], idx[2]);
+  return voxel(image_.index(idx[0], idx[1], idx[2]));
 }
 
 std::optional<Intersection> LabelImageOracle::intersect(const Point3& a, const Point3& b) const {
@@ -234,7 +301,7 @@ std::size_t LabelImageOracle::walk(const Point3& a, const Point3& b, Intersectio
     }
   }
   auto voxel_label = [&]() {
-    return int(image_.at(std::size_t(v[0]), std::size_t(v[1]), std::size_t(v[2])));
+    return voxel(image_.index(std::size_t(v[0]), std::size_t(v[1]), std::size_t(v[2])));
   };
   std::size_t found = 0;
   // The voxel faces crossed at the current step: axis i crossed at voxel coordinate face_u[i].
@@ -254,7 +321,7 @@ std::size_t LabelImageOracle::walk(const Point3& a, const Point3& b, Intersectio
           if (a[k] == b[k])
             r.point[k] = a[k];
           else if (crossed[k])
-            r.point[k] = std::clamp(image_.origin[k] + (face_u[k] - 0.5) * image_.spacing[k],
+            r.point[k] = std::clamp(face_coord(k, face_u[k]),
                                     std::min(a[k], b[k]), std::max(a[k], b[k]));
         }
       r.patch = pair_patch_id(before, after);
@@ -324,85 +391,62 @@ void LabelImageOracle::snap_to_boundary(std::vector<InitialPoint>& points) const
 
 std::vector<InitialPoint> LabelImageOracle::initial_points(std::size_t n_hint) const {
   const auto& d = image_.dims;
-  const std::size_t n = image_.labels.size();
-  std::vector<std::uint32_t> comp(n, UINT32_MAX);
-  std::vector<std::uint64_t> queue;
+  const LabelComponents cc(image_);
+  const auto& comps = cc.components();
+  const auto& runs = cc.runs();
   std::vector<InitialPoint> out;
   auto center = [&](std::size_t i, std::size_t j, std::size_t k) {
     return Point3{image_.origin[0] + double(i) * image_.spacing[0],
                   image_.origin[1] + double(j) * image_.spacing[1],
                   image_.origin[2] + double(k) * image_.spacing[2]};
   };
-  std::uint32_t ncomp = 0;
+  // Seed index of each component, -1 for the outside (label 0 touching the image border).
+  std::vector<int> seed_of(comps.size(), -1);
   int seeds = 0;
-  std::vector<int> seed_of;   // label component -> its seed index, -1 for the outside
-  std::vector<Point3> faces;  // up to kFaces boundary-face centres of the current component
-  constexpr std::size_t kFaces = 256;
+  for (std::size_t c = 0; c < comps.size(); ++c) {
+    if (comps[c].label == 0 && comps[c].border) continue;
+    seed_of[c] = seeds;
+    // The component's first voxel: nothing of it below its lower-z face.
+    const std::size_t s = comps[c].first_voxel;
+    Point3 p = center(s % d[0], (s / d[0]) % d[1], s / (d[0] * d[1]));
+    p.z = face_coord(2, double(s / (d[0] * d[1])));
+    out.push_back({p, seeds++});
+  }
+  // More points per component (FPS over up to kFaces of its boundary faces, spread over its
+  // runs: the two x-faces of a run are boundary faces): a lone seed may have no restricted
+  // facet around it.
   const std::size_t kmin = std::size_t(std::max(1, options_.min_points_per_component));
-  // The queue holds voxel coordinates packed in 21 bits each (shifts, not divisions, to decode:
-  // three divisions per voxel were most of the flood fill's time); dimensions < 2^21 (checked by
-  // the constructor).
-  auto pack = [](std::size_t i, std::size_t j, std::size_t k) {
-    return std::uint64_t(i) | (std::uint64_t(j) << 21) | (std::uint64_t(k) << 42);
-  };
-  std::size_t s = 0;
-  for (std::size_t k0 = 0; k0 < d[2]; ++k0)
-  for (std::size_t j0 = 0; j0 < d[1]; ++j0)
-  for (std::size_t i0 = 0; i0 < d[0]; ++i0, ++s) {
-    if (comp[s] != UINT32_MAX) continue;
-    const std::int32_t l = image_.labels[s];
-    const std::uint32_t id = ncomp++;
-    bool border = false;
-    faces.clear();
-    queue.clear();
-    queue.push_back(pack(i0, j0, k0));
-    comp[s] = id;
-    for (std::size_t q = 0; q < queue.size(); ++q) {
-      const std::uint64_t pq = queue[q];
-      const std::size_t i = std::size_t(pq & 0x1fffff), j = std::size_t((pq >> 21) & 0x1fffff),
-                        k = std::size_t(pq >> 42);
-      const std::size_t x = i + d[0] * (j + d[1] * k);
-      const std::size_t c[3] = {i, j, k};
-      const std::size_t stride[3] = {1, d[0], d[0] * d[1]};
-      for (std::size_t ax = 0; ax < 3; ++ax) {
-        if (c[ax] == 0 || c[ax] + 1 == d[ax]) border = true;
-        for (int side = -1; side <= 1; side += 2) {
-          const bool inside = side < 0 ? c[ax] > 0 : c[ax] + 1 < d[ax];
-          const std::size_t y = inside ? (side < 0 ? x - stride[ax] : x + stride[ax]) : 0;
-          if (inside && image_.labels[y] == l) {
-            if (comp[y] == UINT32_MAX) {
-              comp[y] = id;
-              std::size_t cy[3] = {i, j, k};
-              cy[ax] = side < 0 ? cy[ax] - 1 : cy[ax] + 1;
-              queue.push_back(pack(cy[0], cy[1], cy[2]));
-            }
-          } else if (faces.size() < kFaces) {  // a boundary face of the component
-            Point3 p = center(i, j, k);
-            p[ax] += 0.5 * double(side) * image_.spacing[ax];
-            faces.push_back(p);
-          }
-        }
+  if (kmin > 1) {
+    constexpr std::size_t kFaces = 256;
+    std::vector<std::vector<Point3>> faces(static_cast<std::size_t>(seeds));
+    std::vector<std::size_t> seen(comps.size(), 0);
+    for (std::size_t r = 0; r < d[1] * d[2]; ++r) {
+      const std::size_t j = r % d[1], k = r / d[1];
+      for (std::size_t x = cc.row_begin(r); x < cc.row_begin(r + 1); ++x) {
+        const LabelRun& run = runs[x];
+        const int sd = seed_of[run.comp];
+        if (sd < 0) continue;
+        const std::size_t stride = std::max<std::size_t>(1, 2 * comps[run.comp].runs / kFaces);
+        if (seen[run.comp]++ % stride != 0) continue;
+        Point3 lo = center(run.i0, j, k), hi = center(run.i1 - 1, j, k);
+        lo.x = face_coord(0, double(run.i0));
+        hi.x = face_coord(0, double(run.i1));
+        faces[std::size_t(sd)].push_back(lo);
+        faces[std::size_t(sd)].push_back(hi);
       }
     }
-    seed_of.push_back(l == 0 && border ? -1 : seeds);
-    if (l == 0 && border) continue;  // the outside
-    // s is the component's first voxel: nothing of it below its lower-z face.
-    const std::size_t i = s % d[0], j = (s / d[0]) % d[1], k = s / (d[0] * d[1]);
-    Point3 p = center(i, j, k);
-    p.z -= 0.5 * image_.spacing[2];
-    const int seed = seeds++;
-    out.push_back({p, seed});
-    // More points on this component's boundary (FPS over its first boundary faces): a lone seed
-    // may have no restricted facet around it.
-    std::vector<double> dist(faces.size());
-    for (std::size_t m = 0; m < faces.size(); ++m) dist[m] = squared_distance(faces[m], p);
-    for (std::size_t added = 1; added < kmin && !faces.empty(); ++added) {
-      const std::size_t far =
-          std::size_t(std::max_element(dist.begin(), dist.end()) - dist.begin());
-      if (!(dist[far] > 0)) break;
-      out.push_back({faces[far], seed});
-      for (std::size_t m = 0; m < faces.size(); ++m)
-        dist[m] = std::min(dist[m], squared_distance(faces[m], faces[far]));
+    const std::size_t nseeds = out.size();
+    for (std::size_t sd = 0; sd < nseeds; ++sd) {
+      const auto& f = faces[sd];
+      const Point3 p = out[sd].point;
+      std::vector<double> dist(f.size());
+      for (std::size_t m = 0; m < f.size(); ++m) dist[m] = squared_distance(f[m], p);
+      for (std::size_t added = 1; added < kmin && !f.empty(); ++added) {
+        const std::size_t far = std::size_t(std::max_element(dist.begin(), dist.end()) - dist.begin());
+        if (!(dist[far] > 0)) break;
+        out.push_back({f[far], int(sd)});
+        for (std::size_t m = 0; m < f.size(); ++m) dist[m] = std::min(dist[m], squared_distance(f[m], f[far]));
+      }
     }
   }
   if (options_.interpolation == LabelInterpolation::Trilinear) snap_to_boundary(out);
@@ -419,7 +463,7 @@ std::vector<InitialPoint> LabelImageOracle::initial_points(std::size_t n_hint) c
     // Seed index of the label component of voxel (i, j, k); -1 outside / for the outside.
     auto seed_at = [&](long i, long j, long k) -> int {
       if (!inside(i, j, k)) return -1;
-      return seed_of[comp[image_.index(std::size_t(i), std::size_t(j), std::size_t(k))]];
+      return seed_of[cc.component_at(std::size_t(i), std::size_t(j), std::size_t(k))];
     };
     // One scan collects the boundary faces (lower face along each axis between different
     // labels, and the image border) as (i, j, k, axis); a stride keeps about 20000 of them.
@@ -460,7 +504,7 @@ std::vector<InitialPoint> LabelImageOracle::initial_points(std::size_t n_hint) c
         const long nb[3][3] = {{i - 1, j, k}, {i, j - 1, k}, {i, j, k - 1}};
         Point3 p = center(std::size_t(i), std::size_t(j), std::size_t(k));
         // center() of an index one past the end is still the right arithmetic point.
-        p[std::size_t(ax)] -= 0.5 * image_.spacing[std::size_t(ax)];
+        p[std::size_t(ax)] = face_coord(std::size_t(ax), double(ax == 0 ? i : ax == 1 ? j : k));
         cand.push_back(p);
         const int sa = seed_at(i, j, k);
         cand_comp.push_back(sa >= 0 ? sa : seed_at(nb[ax][0], nb[ax][1], nb[ax][2]));

@@ -362,3 +362,47 @@ TEST_CASE("label_image_oracle: a nearest-label crossing lies exactly on the voxe
   }
   CHECK(hits > 1900);
 }
+
+// Caught a bug: initial points were placed at `voxel centre - spacing / 2`, which rounds
+// differently from the walk's `origin + (i - 1/2) spacing` for spacings like 0.04: a point
+// 1.7e-17 off the face plane of every other boundary sample made the refinement run away at the
+// split ball's triple-junction curve (time budget at 200K vertices instead of 4K).
+TEST_CASE("label_image_oracle: initial points and crossings share each voxel face's coordinate") {
+  LabelImage im;
+  const double h = 0.04;  // 1 - 25 h + 12.5 h: the two formulas round apart
+  const std::size_t n = 51;
+  im.dims = {n, n, n};
+  im.spacing = {h, h, h};
+  im.origin = {-1, -1, -1};
+  im.labels.resize(n * n * n);
+  for (std::size_t k = 0; k < n; ++k)
+    for (std::size_t j = 0; j < n; ++j)
+      for (std::size_t i = 0; i < n; ++i) {
+        const Point3 p{-1 + double(i) * h, -1 + double(j) * h, -1 + double(k) * h};
+        im.labels[im.index(i, j, k)] = norm(p) < 0.35 ? 3 : (norm(p) < 0.8 ? (p.x < 0.02 ? 1 : 2) : 0);
+      }
+  const LabelImageOracle o(im);
+  const auto pts = o.initial_points(200);
+  REQUIRE(pts.size() >= 40);
+  int checked = 0;
+  for (const auto& ip : pts) {
+    // The axis along which ip lies on a voxel face: its coordinate is half-integral in voxels.
+    int on = 0;
+    for (std::size_t ax = 0; ax < 3; ++ax) {
+      const double u = (ip.point[ax] - im.origin[ax]) / h;
+      const double face = std::round(u + 0.5);
+      if (std::abs(u + 0.5 - face) > 1e-9) continue;
+      ++on;
+      // A segment across that face, through ip, crosses it at exactly ip's coordinate.
+      Point3 a = ip.point, b = ip.point;
+      a[ax] -= 0.5 * h;
+      b[ax] += 0.5 * h;
+      const auto x = o.intersect(a, b);
+      if (!x) continue;  // the two voxels share a label here (ip is on another face's axis)
+      CHECK(x->point[ax] == ip.point[ax]);
+      ++checked;
+    }
+    CHECK(on >= 1);
+  }
+  CHECK(checked >= int(pts.size()) / 2);
+}

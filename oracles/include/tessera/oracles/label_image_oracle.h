@@ -21,9 +21,10 @@
 /// centre of the lower-z face of its first voxel in x-fastest order. No voxel of the component
 /// lies below that face, so the face is on the component's outer boundary, and the point is
 /// exactly on the domain boundary. It gets min_points_per_component - 1 more points by
-/// farthest-point sampling over the first 256 boundary faces met by the flood fill (a lone seed
-/// may have no restricted facet around it). Then farthest-point sampling over (at most 20000
-/// sampled) boundary face centres adds points up to n. Memory: 4 bytes per voxel during the call.
+/// farthest-point sampling over up to 256 boundary faces spread over the component (the two
+/// x-faces of every k-th run; a lone seed may have no restricted facet around it). Then
+/// farthest-point sampling over (at most 20000 sampled) boundary face centres adds points up to
+/// n. The components come from run-based labeling (LabelComponents); memory: 16 bytes per run.
 ///
 /// With LabelInterpolation::Trilinear (CGAL's labellized trilinear interpolation, the label
 /// function of Labeled_mesh_domain_3::create_labeled_image_mesh_domain): label(p) is the label
@@ -92,15 +93,29 @@ class LabelImageOracle final : public Oracle {
   std::size_t sampled_walk(const Point3& a, const Point3& b, Intersection* out,
                            std::size_t capacity, bool count_all) const;
   int nearest_label(const Point3& p) const;
+  /// Coordinate along axis ax of the lower face of voxel i (i may be dims[ax]: the upper border).
+  /// The one formula for every point placed on a voxel face (walk crossings, initial points):
+  /// `centre - spacing / 2` rounds differently, and boundary points a few ulps off the plane of
+  /// the others refine without end (caught by the split-ball triple-junction test).
+  double face_coord(std::size_t ax, double i) const {
+    return image_.origin[ax] + (i - 0.5) * image_.spacing[ax];
+  }
   /// Trilinear: moves face-centre points onto the interpolated boundary (see the file comment).
   void snap_to_boundary(std::vector<InitialPoint>& points) const;
   int trilinear_label(const Point3& p) const;
+  template <class T>
+  int trilinear_label_in(const T* lab, const Point3& p) const;
+  /// Label of voxel number idx (x fastest) from the compact copy.
+  int voxel(std::size_t idx) const { return lab8_.empty() ? int(lab16_[idx]) : int(lab8_[idx]); }
 
   LabelImage image_;
   LabelImageOptions options_;
   Box3 box_;
   Sphere3 sphere_;
+  double inv_spacing_[3] = {1, 1, 1};  ///< 1 / spacing (trilinear label)
   std::vector<int> labels_;
+  std::vector<std::uint8_t> lab8_;    ///< the labels as bytes when all are < 256, else empty
+  std::vector<std::uint16_t> lab16_;  ///< else as 16 bits (labels <= 46340)
 };
 
 }  // namespace tessera::oracles
