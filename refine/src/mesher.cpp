@@ -261,7 +261,9 @@ bool Refiner::out_of_budget() {
 }
 
 void Refiner::report(const char* phase) {
-  if (!opt_.progress) return;
+  // The clock is read every 64 steps, as for the time budget (once per step was 2% of a run),
+  // unless every step was asked for.
+  if (!opt_.progress || (opt_.progress_seconds > 0 && (iterations_ & 63) != 0)) return;
   const double t = seconds_since(t0_);
   if (t - last_report_ < opt_.progress_seconds) return;
   last_report_ = t;
