@@ -24,12 +24,17 @@ namespace tessera::refine {
 // the meshing time of labeled images, whose grid-aligned samples make many flat-ish cells.
 // An accuracy switch between two constructions, not a combinatorial decision.
 namespace {
-// Constructions of the complex are evaluated in long double (64-bit significands on x86-64, or
-// double where long double is double) and rounded once: when the exact center is a double (a
-// facet of an axis-aligned face, a right triangle whose center is the midpoint of an edge of the
-// domain), it comes out exactly, and the point the refiner inserts lies exactly on the face or
-// the edge. Centers one ulp off a planar face or a sharp edge of an axis-aligned cube made its
-// restricted Delaunay triangulation collapse into ever smaller facets.
+// Triangle circumcenters (the Voronoi lines of facets, hence the surface samples c_f) are
+// evaluated in long double (64-bit significands on x86-64, or double where long double is
+// double) and rounded once: when the exact center is a double (a facet of an axis-aligned face,
+// a right triangle whose center is the midpoint of an edge of the domain), it comes out exactly,
+// and the point the refiner inserts lies exactly on the face or the edge. Centers one ulp off a
+// planar face or a sharp edge of an axis-aligned cube made its restricted Delaunay triangulation
+// collapse into ever smaller facets. Cell circumcenters are evaluated in double, the numerators
+// divided by the determinant (not multiplied by its reciprocal): exact whenever the products are
+// (short coordinates: the grids and axis-aligned boxes of that failure) and the offset is a
+// double. Long double there was 7-10% of a volume meshing run, with the same meshes on the
+// cube, box and L-prism fixtures.
 using Real = long double;
 struct PointR {
   Real x, y, z;
@@ -42,14 +47,13 @@ Real dt3(const PointR& u, const PointR& v) { return u.x * v.x + u.y * v.y + u.z 
 
 Point3 cramer_center(const Point3& a, const Point3& b, const Point3& c, const Point3& d, double wa,
                      double wb, double wc, double wd) {
-  const PointR ba = sub(b, a), ca = sub(c, a), da = sub(d, a);
-  const Real lb = dt3(ba, ba) - wb + wa, lc = dt3(ca, ca) - wc + wa, ld = dt3(da, da) - wd + wa;
-  const PointR cxd = crs(ca, da), dxb = crs(da, ba), bxc = crs(ba, ca);
-  const Real det = dt3(ba, cxd);
-  const Real s = Real(0.5) / det;
-  return {double(a.x + s * (lb * cxd.x + lc * dxb.x + ld * bxc.x)),
-          double(a.y + s * (lb * cxd.y + lc * dxb.y + ld * bxc.y)),
-          double(a.z + s * (lb * cxd.z + lc * dxb.z + ld * bxc.z))};
+  const Point3 ba = b - a, ca = c - a, da = d - a;
+  const double lb = dot(ba, ba) - wb + wa, lc = dot(ca, ca) - wc + wa, ld = dot(da, da) - wd + wa;
+  const Point3 cxd = cross(ca, da), dxb = cross(da, ba), bxc = cross(ba, ca);
+  const double det2 = 2.0 * dot(ba, cxd);
+  return {a.x + (lb * cxd.x + lc * dxb.x + ld * bxc.x) / det2,
+          a.y + (lb * cxd.y + lc * dxb.y + ld * bxc.y) / det2,
+          a.z + (lb * cxd.z + lc * dxb.z + ld * bxc.z) / det2};
 }
 
 bool equidistant(const Point3& x, const Point3& a, const Point3& b, const Point3& c, const Point3& d,
