@@ -699,6 +699,12 @@ InsertOutcome Triangulation3::insert_vertex_(Index v, Index hint) {
     return InsertOutcome::hidden;
   }
   find_conflicts_(seed, v);
+  if (veto_ != nullptr && (*veto_)(std::span<const Index>(conflict_cells_))) {
+    // Refused: unmark the region and its tested neighbours; the caller drops the slot.
+    for (const Index c : conflict_cells_) cell_mark_[c] &= std::uint8_t(~MARK_CONFLICT);
+    for (const Index f : boundary_facets_) cell_mark_[cell_neighbor_[f] >> 2] &= std::uint8_t(~MARK_TESTED);
+    return InsertOutcome::vetoed;
+  }
   vertex_state_[v] = VertexState::alive;
   ++alive_vertices_;
   star_conflict_region_(v);
@@ -926,6 +932,35 @@ Index Triangulation3::insert(const WeightedPoint3& wp, Index hint, InsertOutcome
   }
   if (outcome) *outcome = out;
   return result;
+}
+
+Index Triangulation3::insert_unless(const Point3& p, Index hint, const ConflictVeto& veto,
+                                    InsertOutcome* outcome) {
+  if (!built_) return insert(p, hint, outcome);
+  check_finite(p, 0.0, 0);
+  const Index v = add_vertex_(p, 0.0, VertexState::pending);
+  struct Reset {
+    const ConflictVeto*& slot;
+    ~Reset() { slot = nullptr; }
+  } reset{veto_};
+  veto_ = &veto;
+  const InsertOutcome out = insert_vertex_(v, hint);
+  veto_ = nullptr;
+  if (outcome) *outcome = out;
+  if (out == InsertOutcome::vetoed) {
+    // v is the last slot and nothing refers to it: drop it.
+    TESSERA_ASSERT(Index(points_.size()) == v + 1);
+    points_.pop_back();
+    if (is_regular()) {
+      weights_.pop_back();
+      hidden_next_.pop_back();
+    }
+    vertex_cell_.pop_back();
+    vertex_state_.pop_back();
+    vertex_tag_.pop_back();
+    return NONE;
+  }
+  return out == InsertOutcome::duplicate ? vertex_cell_[v] : v;
 }
 
 }  // namespace tessera::delaunay

@@ -153,6 +153,19 @@ Index MeshComplex::insert(const Point3& p, Index hint, VertexKind kind,
   return v;
 }
 
+Index MeshComplex::insert_unless(const Point3& p, Index hint, VertexKind kind,
+                                 const delaunay::ConflictVeto& veto, delaunay::InsertOutcome* outcome) {
+  collector_->begin();
+  rc_.set_vertex_kind(dt_.vertex_capacity(), kind);
+  delaunay::InsertOutcome out = delaunay::InsertOutcome::inserted;
+  const Index v = dt_.insert_unless(p, hint, veto, &out);
+  if (outcome) *outcome = out;
+  collector_->finish();
+  if (out != delaunay::InsertOutcome::inserted) return NONE;
+  TESSERA_ASSERT_MSG(rc_.vertex_kind(v) == kind, "MeshComplex: vertex slot not the expected one");
+  return v;
+}
+
 Index MeshComplex::move(Index v, const Point3& p) {
   // v keeps its slot, and with it its kind (the complex reads kinds by slot).
   collector_->begin();

@@ -116,9 +116,6 @@ class Refiner {
   std::vector<Index> dirty_vertices_;
   std::vector<Index> given_up_;  // non-manifold vertices whose refinement point was a vertex
   std::vector<char> dirty_flag_;
-  std::vector<Index> bfs_, visited_;
-  std::vector<std::uint32_t> visit_mark_;
-  std::uint32_t visit_round_ = 0;
   Clock::time_point t0_;
   double last_report_ = 0;
   MeshStatus status_ = MeshStatus::Done;
@@ -210,39 +207,38 @@ void Refiner::refine_cell(Index c) {
   const Point3 p = rc_.circumcenter(c);
   // Encroachment (Oudot-Rineau-Yvinec): the restricted facets whose surface Delaunay ball holds
   // p are facets of cells whose circumball holds p (a surface ball is in the union of the
-  // circumballs of the facet's two cells). Those cells are connected and contain c: visit them.
-  if (visit_mark_.size() < dt_.cell_capacity()) visit_mark_.resize(dt_.cell_capacity(), 0);
-  ++visit_round_;
-  bfs_.assign(1, c);
-  visit_mark_[c] = visit_round_;
+  // circumballs of the facet's two cells), i.e. of p's conflict region: the insertion shows it
+  // to the veto before changing anything (one conflict search, not a second one of our own).
   Index worst = NONE;
   double worst_r2 = -1;
-  while (!bfs_.empty()) {
-    const Index x = bfs_.back();
-    bfs_.pop_back();
-    for (int k = 0; k < 4; ++k) {
-      const Index id = rc_.facet_of(x, k);
-      if (id != NONE) {
+  const delaunay::ConflictVeto veto = [&](std::span<const Index> cells) {
+    for (const Index x : cells)
+      for (int k = 0; k < 4; ++k) {
+        const Index id = rc_.facet_of(x, k);
+        if (id == NONE) continue;
         const SurfaceFacet& f = rc_.facet(id);
         if (squared_distance(p, f.center) < f.radius2 && f.radius2 > worst_r2) {
           worst = id;
           worst_r2 = f.radius2;
         }
       }
-      const Index n = dt_.neighbor(x, k);
-      if (visit_mark_[n] == visit_round_) continue;
-      visit_mark_[n] = visit_round_;  // infinite cells have circumradius2 = -inf: never entered
-      if (squared_distance(p, rc_.circumcenter(n)) < rc_.circumradius2(n)) bfs_.push_back(n);
-    }
-  }
+    return worst != NONE;
+  };
   const std::uint32_t stamp = rc_.stamp(c);
-  if (worst != NONE) {
+  delaunay::InsertOutcome outcome = delaunay::InsertOutcome::inserted;
+  mc_.insert_unless(p, c, VertexKind::Volume, veto, &outcome);
+  if (outcome == delaunay::InsertOutcome::vetoed) {
     ++encroachments_;
     if (refine_facet(worst) && dt_.is_cell_alive(c) && rc_.stamp(c) == stamp)
       cell_queue_.push({rc_.circumradius2(c), c, stamp});  // still bad: try again later
     return;
   }
-  insert(p, c, VertexKind::Volume);
+  if (outcome != delaunay::InsertOutcome::inserted) {
+    ++duplicates_;
+    return;
+  }
+  absorb();
+  ++volume_inserted_;
 }
 
 bool Refiner::out_of_budget() {

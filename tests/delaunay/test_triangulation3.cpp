@@ -333,3 +333,52 @@ TEST_CASE("triangulation3: a point whose cavity is the whole triangulation (larg
   t.adjacent_vertices(c, nb);
   CHECK(nb.size() == t.number_of_vertices() - 1);  // the centre sees every sphere point
 }
+
+TEST_CASE("triangulation3: insert_unless shows the exact conflict region; a veto changes nothing") {
+  Triangulation3 t;
+  const auto pts = random_points3(scaled(800), Distribution::uniform, 77);
+  t.insert(std::span<const Point3>(pts));
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(0.2, 0.8);  // inside the hull: no infinite cell in conflict
+  std::size_t vetoed = 0, inserted = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const Point3 p{u(rng), u(rng), u(rng)};
+    const std::size_t nv = t.number_of_vertices(), nc = t.number_of_finite_cells();
+    const Index vcap = t.vertex_capacity();
+    std::set<Index> seen;
+    const bool refuse = trial % 2 == 0;
+    const ConflictVeto veto = [&](std::span<const Index> cells) {
+      seen.insert(cells.begin(), cells.end());
+      return refuse;
+    };
+    // Brute force, before: the finite cells whose circumsphere holds p.
+    std::set<Index> conflict;
+    t.for_each_finite_cell([&](Index c) {
+      if (kernel::insphere(t.point(t.vertex(c, 0)), t.point(t.vertex(c, 1)), t.point(t.vertex(c, 2)),
+                           t.point(t.vertex(c, 3)), p) == Sign::POSITIVE)
+        conflict.insert(c);
+    });
+    InsertOutcome o = InsertOutcome::inserted;
+    const Index v = t.insert_unless(p, NONE, veto, &o);
+    CHECK(seen == conflict);
+    if (refuse) {
+      CHECK(o == InsertOutcome::vetoed);
+      CHECK(v == NONE);
+      CHECK(t.number_of_vertices() == nv);
+      CHECK(t.number_of_finite_cells() == nc);
+      CHECK(t.vertex_capacity() == vcap);  // the slot was dropped
+      ++vetoed;
+    } else {
+      CHECK(o == InsertOutcome::inserted);
+      CHECK(v == vcap);
+      CHECK(t.number_of_vertices() == nv + 1);
+      ++inserted;
+    }
+    check_valid(t);
+  }
+  // After the vetoes (whose marks must be gone) plain insertions still give a valid triangulation.
+  for (int i = 0; i < 20; ++i) t.insert(Point3{u(rng), u(rng), u(rng)});
+  check_valid(t);
+  CHECK(vetoed == 20);
+  CHECK(inserted == 20);
+}

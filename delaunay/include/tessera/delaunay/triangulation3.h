@@ -27,6 +27,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <string>
 #include <unordered_map>
@@ -62,7 +63,12 @@ enum class InsertOutcome : std::uint8_t {
   duplicate,  ///< equal to an existing vertex (and weight): the existing vertex is returned
   hidden,     ///< regular only: its power cell is empty; stored as a hidden point
   pending,    ///< fewer than 4 affinely independent points so far: stored, no cells yet
+  vetoed,     ///< insert_unless(): the veto refused the conflict region; nothing changed
 };
+
+/// insert_unless()'s veto: sees the conflict region of the point about to be inserted (the
+/// cells whose circumsphere, or power sphere, holds it; exact) and returns true to refuse it.
+using ConflictVeto = std::function<bool(std::span<const Index> conflict_cells)>;
 
 /// Where locate() found a point.
 enum class LocateType : std::uint8_t {
@@ -146,6 +152,15 @@ class Triangulation3 {
 
   /// Weighted single-point insertion (regular triangulations).
   Index insert(const WeightedPoint3& p, Index hint = NONE, InsertOutcome* outcome = nullptr);
+
+  /// insert(p, hint), unless `veto` refuses the conflict region: then nothing changes, NONE is
+  /// returned and the outcome is `vetoed`. The two halves of an insertion, as CGAL's
+  /// find_conflicts / insert_in_hole: a Delaunay refiner reads the region the point would
+  /// destroy (Oudot-Rineau-Yvinec: the restricted facets whose surface ball holds a cell's
+  /// circumcenter) before deciding, without a second search of its own. A point equal to a
+  /// vertex, a hidden point and points before the first cell are never shown to the veto.
+  Index insert_unless(const Point3& p, Index hint, const ConflictVeto& veto,
+                      InsertOutcome* outcome = nullptr);
 
   // ---- removal and relocation (delaunay/src/triangulation3_remove.cpp) -----------------------
 
@@ -366,6 +381,7 @@ class Triangulation3 {
   void build_first_cell_(Index a, Index b, Index c, Index d);
   /// Inserts alive-to-be vertex v (its slot exists) using `hint`; sets its state.
   InsertOutcome insert_vertex_(Index v, Index hint);
+  const ConflictVeto* veto_ = nullptr;  ///< set by insert_unless() for one insert_vertex_()
   /// Conflict test of vertex v's point against cell c (anatomy.h "Conflict").
   bool in_conflict_(Index c, Index v) const;
   /// Bowyer-Watson search: from `seed` (already known in conflict) fills conflict_cells_ and

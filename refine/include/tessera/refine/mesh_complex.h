@@ -54,6 +54,10 @@ class MeshComplex {
   /// what happened). Updates the complex; changes() lists what changed.
   Index insert(const Point3& p, Index hint, VertexKind kind,
                delaunay::InsertOutcome* outcome = nullptr);
+  /// insert(), unless `veto` refuses p's conflict region (Triangulation3::insert_unless): then
+  /// nothing changes and NONE is returned (outcome `vetoed`).
+  Index insert_unless(const Point3& p, Index hint, VertexKind kind, const delaunay::ConflictVeto& veto,
+                      delaunay::InsertOutcome* outcome = nullptr);
   /// Moves vertex v to p (Triangulation3::move) and updates the complex. Returns the vertex
   /// index of the moved point (v unless p duplicates another vertex, which then absorbs v).
   Index move(Index v, const Point3& p);
