@@ -406,3 +406,28 @@ TEST_CASE("label_image_oracle: initial points and crossings share each voxel fac
   }
   CHECK(checked >= int(pts.size()) / 2);
 }
+
+TEST_CASE("label_image_oracle: labels above 255 (16-bit lookups) give the same label function") {
+  // An order-preserving relabeling keeps every label decision (weights and the smaller-label
+  // tie rule): image b is image a with 1 -> 300, 2 -> 301, 3 -> 4000.
+  const LabelImage a = make_image();
+  LabelImage b = a;
+  const std::map<int, int> to = {{0, 0}, {1, 300}, {2, 301}, {3, 4000}};
+  for (auto& l : b.labels) l = to.at(l);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1.05, 1.05);
+  for (const auto interp : {LabelInterpolation::Nearest, LabelInterpolation::Trilinear}) {
+    LabelImageOptions lo;
+    lo.interpolation = interp;
+    const LabelImageOracle oa(a, lo), ob(b, lo);
+    int mismatches = 0, nonzero = 0;
+    for (int n = 0; n < 20000; ++n) {
+      const Point3 p{u(rng), u(rng), u(rng)};
+      const int la = oa.label(p);
+      mismatches += to.at(la) != ob.label(p);
+      nonzero += la != 0;
+    }
+    CHECK(mismatches == 0);
+    CHECK(nonzero > 1000);
+  }
+}
