@@ -97,6 +97,75 @@ int contact_feature(const Sign o[3], int f[3]) {
   return 3;
 }
 
+// Fast path of the edge and vertex checks of validate_and_index(): directed edges bucketed by
+// their start vertex (counting sort, each bucket sorted by end vertex). True iff every directed
+// edge u -> v occurs once and its reverse v -> u once (every edge in exactly two triangles, run in
+// opposite directions) and the triangles around every vertex form one fan; `parent` is then the
+// union-find forest of the triangles joined across their edges. False leaves the diagnosis (and
+// the message) to the sorting path.
+bool edges_and_fans_ok(const std::vector<std::array<Index, 3>>& T, std::size_t n_vertices,
+                       std::vector<Index>& parent) {
+  struct Out {
+    Index to, tri;
+  };
+  std::vector<Index> start(n_vertices + 1, 0);
+  for (const auto& tri : T)
+    for (Index v : tri) ++start[v + 1];
+  for (std::size_t v = 0; v < n_vertices; ++v) start[v + 1] += start[v];
+  std::vector<Out> out(3 * T.size());
+  {
+    std::vector<Index> fill(start.begin(), start.end() - 1);
+    for (std::size_t t = 0; t < T.size(); ++t)
+      for (std::size_t k = 0; k < 3; ++k) out[fill[T[t][k]]++] = {T[t][(k + 1) % 3], Index(t)};
+  }
+  for (std::size_t v = 0; v < n_vertices; ++v)  // buckets are small: insertion sort
+    for (Index i = start[v] + 1; i < start[v + 1]; ++i)
+      for (Index j = i; j > start[v] && out[j - 1].to > out[j].to; --j)
+        std::swap(out[j - 1], out[j]);
+  // The triangle holding the directed edge u -> v, NONE if none, or if several.
+  auto tri_with = [&](Index u, Index v) {
+    Index found = NONE;
+    for (Index i = start[u]; i < start[u + 1] && out[i].to <= v; ++i)
+      if (out[i].to == v) {
+        if (found != NONE) return NONE;
+        found = out[i].tri;
+      }
+    return found;
+  };
+  parent.resize(T.size());
+  std::iota(parent.begin(), parent.end(), Index(0));
+  auto find = [&](Index x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  for (std::size_t u = 0; u < n_vertices; ++u)
+    for (Index i = start[u]; i < start[u + 1]; ++i) {
+      const Index v = out[i].to;
+      if (i + 1 < start[u + 1] && out[i + 1].to == v) return false;  // u -> v twice
+      const Index back = tri_with(v, Index(u));
+      if (back == NONE) return false;  // no reverse, or several
+      if (u < v) {
+        const Index a = find(out[i].tri), b = find(back);
+        if (a != b) parent[std::max(a, b)] = std::min(a, b);
+      }
+    }
+  // One fan per vertex: across the edge {v, prev} lies the triangle holding v -> prev.
+  for (std::size_t v = 0; v < n_vertices; ++v) {
+    const std::size_t degree = start[v + 1] - start[v];
+    if (degree == 0) continue;
+    const Index t0 = out[start[v]].tri;
+    Index t = t0;
+    std::size_t steps = 0;
+    do {
+      const auto& tri = T[t];
+      const int pos = tri[0] == v ? 0 : (tri[1] == v ? 1 : 2);
+      t = tri_with(Index(v), tri[std::size_t((pos + 2) % 3)]);
+      ++steps;
+    } while (t != t0 && steps <= degree);
+    if (steps != degree) return false;
+  }
+  return true;
+}
 }  // namespace
 
 SurfaceOracle::SurfaceOracle(TriangleSurface surface, const SurfaceOptions& options)
@@ -130,91 +199,101 @@ void SurfaceOracle::validate_and_index() {
                          " is degenerate (collinear vertices " + std::to_string(tri[0]) + ", " +
                          std::to_string(tri[1]) + ", " + std::to_string(tri[2]) + ")");
   }
-  // Edges: every undirected edge in exactly two triangles, run in opposite directions.
-  std::vector<HalfEdge> he;
-  he.reserve(3 * T.size());
-  for (std::size_t t = 0; t < T.size(); ++t)
-    for (int k = 0; k < 3; ++k) {
-      const Index a = T[t][std::size_t(k)], b = T[t][std::size_t((k + 1) % 3)];
-      he.push_back({std::min(a, b), std::max(a, b), Index(t), a < b});
-    }
-  std::sort(he.begin(), he.end(), [](const HalfEdge& x, const HalfEdge& y) {
-    return x.lo != y.lo ? x.lo < y.lo : (x.hi != y.hi ? x.hi < y.hi : x.tri < y.tri);
-  });
-  std::vector<Index> parent(T.size());
-  std::iota(parent.begin(), parent.end(), Index(0));
-  auto find = [&](Index x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  };
-  for (std::size_t i = 0; i < he.size();) {
-    std::size_t j = i;
-    while (j < he.size() && he[j].lo == he[i].lo && he[j].hi == he[i].hi) ++j;
-    const std::size_t n = j - i;
-    if (n == 1)
-      throw InvalidInput("surface: open boundary edge " + edge_name(he[i].lo, he[i].hi) +
-                         " (only in triangle " + std::to_string(he[i].tri) + ")");
-    if (n > 2) {
-      std::string list;
-      for (std::size_t k = i; k < j && k < i + 6; ++k)
-        list += (k > i ? ", " : "") + std::to_string(he[k].tri);
-      throw InvalidInput("surface: non-manifold edge " + edge_name(he[i].lo, he[i].hi) +
-                         " shared by " + std::to_string(n) + " triangles (" + list +
-                         (n > 6 ? ", ..." : "") + ")");
-    }
-    if (he[i].forward == he[i + 1].forward)
-      throw InvalidInput("surface: inconsistent orientation at edge " +
-                         edge_name(he[i].lo, he[i].hi) + " between triangles " +
-                         std::to_string(he[i].tri) + " and " + std::to_string(he[i + 1].tri));
-    const Index a = find(he[i].tri), b = find(he[i + 1].tri);
-    if (a != b) parent[std::max(a, b)] = std::min(a, b);
-    i = j;
-  }
-  // Non-manifold vertices: with manifold, consistently oriented edges, the triangles around a
-  // vertex form cycles (fans); more than one fan means the surface is pinched there. Walk the
-  // fan from one incident triangle: across the edge {v, prev} lies the triangle holding the
-  // directed edge v -> prev.
-  {
-    struct Directed {
-      Index from, to, tri;
-    };
-    std::vector<Directed> de;
-    de.reserve(3 * T.size());
+  // Edges: every undirected edge in exactly two triangles, run in opposite directions; one fan
+  // of triangles around every vertex. The fast path accepts valid input; otherwise the sorting
+  // path below finds the first problem in edge / vertex order and names it.
+  std::vector<Index> parent;
+  if (!edges_and_fans_ok(T, V.size(), parent)) {
+    std::vector<HalfEdge> he;
+    he.reserve(3 * T.size());
     for (std::size_t t = 0; t < T.size(); ++t)
-      for (int k = 0; k < 3; ++k)
-        de.push_back({T[t][std::size_t(k)], T[t][std::size_t((k + 1) % 3)], Index(t)});
-    std::sort(de.begin(), de.end(), [](const Directed& x, const Directed& y) {
-      return x.from != y.from ? x.from < y.from : x.to < y.to;
+      for (int k = 0; k < 3; ++k) {
+        const Index a = T[t][std::size_t(k)], b = T[t][std::size_t((k + 1) % 3)];
+        he.push_back({std::min(a, b), std::max(a, b), Index(t), a < b});
+      }
+    std::sort(he.begin(), he.end(), [](const HalfEdge& x, const HalfEdge& y) {
+      return x.lo != y.lo ? x.lo < y.lo : (x.hi != y.hi ? x.hi < y.hi : x.tri < y.tri);
     });
-    auto tri_with = [&](Index from, Index to) {
-      const auto it = std::lower_bound(de.begin(), de.end(), Directed{from, to, 0},
-                                       [](const Directed& x, const Directed& y) {
-                                         return x.from != y.from ? x.from < y.from : x.to < y.to;
-                                       });
-      TESSERA_ASSERT(it != de.end() && it->from == from && it->to == to);
-      return it->tri;
+    parent.assign(T.size(), 0);
+    std::iota(parent.begin(), parent.end(), Index(0));
+    auto find = [&](Index x) {
+      while (parent[x] != x) x = parent[x] = parent[parent[x]];
+      return x;
     };
-    // Degree of every vertex = number of directed edges leaving it.
-    for (std::size_t i = 0; i < de.size();) {
+    for (std::size_t i = 0; i < he.size();) {
       std::size_t j = i;
-      while (j < de.size() && de[j].from == de[i].from) ++j;
-      const Index v = de[i].from;
-      const std::size_t degree = j - i;
-      Index t = de[i].tri;
-      std::size_t steps = 0;
-      do {
-        const auto& tri = T[t];
-        const int pos = tri[0] == v ? 0 : (tri[1] == v ? 1 : 2);
-        const Index prev = tri[std::size_t((pos + 2) % 3)];
-        t = tri_with(v, prev);
-        ++steps;
-      } while (t != de[i].tri && steps <= degree);
-      if (steps != degree)
-        throw InvalidInput("surface: non-manifold vertex " + std::to_string(v) +
-                           " (its triangles form several fans; the surface is pinched there)");
+      while (j < he.size() && he[j].lo == he[i].lo && he[j].hi == he[i].hi) ++j;
+      const std::size_t n = j - i;
+      if (n == 1)
+        throw InvalidInput("surface: open boundary edge " + edge_name(he[i].lo, he[i].hi) +
+                           " (only in triangle " + std::to_string(he[i].tri) + ")");
+      if (n > 2) {
+        std::string list;
+        for (std::size_t k = i; k < j && k < i + 6; ++k)
+          list += (k > i ? ", " : "") + std::to_string(he[k].tri);
+        throw InvalidInput("surface: non-manifold edge " + edge_name(he[i].lo, he[i].hi) +
+                           " shared by " + std::to_string(n) + " triangles (" + list +
+                           (n > 6 ? ", ..." : "") + ")");
+      }
+      if (he[i].forward == he[i + 1].forward)
+        throw InvalidInput("surface: inconsistent orientation at edge " +
+                           edge_name(he[i].lo, he[i].hi) + " between triangles " +
+                           std::to_string(he[i].tri) + " and " + std::to_string(he[i + 1].tri));
+      const Index a = find(he[i].tri), b = find(he[i + 1].tri);
+      if (a != b) parent[std::max(a, b)] = std::min(a, b);
       i = j;
     }
+    // Non-manifold vertices: with manifold, consistently oriented edges, the triangles around a
+    // vertex form cycles (fans); more than one fan means the surface is pinched there. Walk the
+    // fan from one incident triangle: across the edge {v, prev} lies the triangle holding the
+    // directed edge v -> prev.
+    {
+      struct Directed {
+        Index from, to, tri;
+      };
+      std::vector<Directed> de;
+      de.reserve(3 * T.size());
+      for (std::size_t t = 0; t < T.size(); ++t)
+        for (int k = 0; k < 3; ++k)
+          de.push_back({T[t][std::size_t(k)], T[t][std::size_t((k + 1) % 3)], Index(t)});
+      std::sort(de.begin(), de.end(), [](const Directed& x, const Directed& y) {
+        return x.from != y.from ? x.from < y.from : x.to < y.to;
+      });
+      auto tri_with = [&](Index from, Index to) {
+        const auto it = std::lower_bound(de.begin(), de.end(), Directed{from, to, 0},
+                                         [](const Directed& x, const Directed& y) {
+                                           return x.from != y.from ? x.from < y.from : x.to < y.to;
+                                         });
+        TESSERA_ASSERT(it != de.end() && it->from == from && it->to == to);
+        return it->tri;
+      };
+      // Degree of every vertex = number of directed edges leaving it.
+      for (std::size_t i = 0; i < de.size();) {
+        std::size_t j = i;
+        while (j < de.size() && de[j].from == de[i].from) ++j;
+        const Index v = de[i].from;
+        const std::size_t degree = j - i;
+        Index t = de[i].tri;
+        std::size_t steps = 0;
+        do {
+          const auto& tri = T[t];
+          const int pos = tri[0] == v ? 0 : (tri[1] == v ? 1 : 2);
+          const Index prev = tri[std::size_t((pos + 2) % 3)];
+          t = tri_with(v, prev);
+          ++steps;
+        } while (t != de[i].tri && steps <= degree);
+        if (steps != degree)
+          throw InvalidInput("surface: non-manifold vertex " + std::to_string(v) +
+                             " (its triangles form several fans; the surface is pinched there)");
+        i = j;
+      }
+    }
+    TESSERA_ASSERT_MSG(false, "edges_and_fans_ok rejected a surface the sorting path accepts");
   }
+  auto find = [&](Index x) {
+    while (parent[x] != x) x = parent[x];
+    return x;
+  };
 
   // Components in order of their first triangle, and their orientation from the volume sign.
   component_.assign(T.size(), -1);
@@ -264,47 +343,40 @@ void SurfaceOracle::validate_and_index() {
 void SurfaceOracle::check_self_intersections() const {
   const auto& V = surface_.vertices;
   const auto& T = surface_.triangles;
-  for (std::size_t i = 0; i < T.size(); ++i) {
+  // The tree gives the pairs of triangles whose exact boxes meet.
+  tree_.query_pairs([&](Index pi, Index pj) {
+    const Index i = std::min(pi, pj), j = std::max(pi, pj);
     const auto& ti = T[i];
-    Box3 b{V[ti[0]], V[ti[0]]};
-    for (Index v : ti)
-      for (std::size_t k = 0; k < 3; ++k) {
-        b.lo[k] = std::min(b.lo[k], V[v][k]);
-        b.hi[k] = std::max(b.hi[k], V[v][k]);
-      }
-    tree_.query_box(b, [&](Index j) {
-      if (j <= i) return true;
-      const auto& tj = T[j];
-      int shared = 0;
-      int si[3], sj[3];  // positions of shared vertices in ti / tj
-      for (int x = 0; x < 3; ++x)
-        for (int y = 0; y < 3; ++y)
-          if (ti[std::size_t(x)] == tj[std::size_t(y)]) {
-            si[shared] = x;
-            sj[shared] = y;
-            ++shared;
-          }
-      bool meet = false;
-      if (shared == 0) {
-        meet = triangles_meet(V[ti[0]], V[ti[1]], V[ti[2]], V[tj[0]], V[tj[1]], V[tj[2]]);
-      } else if (shared == 1) {
-        const Point3& v = V[ti[std::size_t(si[0])]];
-        meet = triangles_meet_beyond_vertex(
-            v, V[ti[std::size_t((si[0] + 1) % 3)]], V[ti[std::size_t((si[0] + 2) % 3)]],
-            V[tj[std::size_t((sj[0] + 1) % 3)]], V[tj[std::size_t((sj[0] + 2) % 3)]]);
-      } else if (shared == 2) {
-        const int oi = 3 - si[0] - si[1], oj = 3 - sj[0] - sj[1];
-        meet = triangles_overlap_beyond_edge(V[ti[std::size_t(si[0])]], V[ti[std::size_t(si[1])]],
-                                             V[ti[std::size_t(oi)]], V[tj[std::size_t(oj)]]);
-      } else {
-        meet = true;  // the same three vertices twice
-      }
-      if (meet)
-        throw InvalidInput("surface: self-intersection between triangles " + std::to_string(i) +
-                           " and " + std::to_string(j));
-      return true;
-    });
-  }
+    const auto& tj = T[j];
+    int shared = 0;
+    int si[3], sj[3];  // positions of shared vertices in ti / tj
+    for (int x = 0; x < 3; ++x)
+      for (int y = 0; y < 3; ++y)
+        if (ti[std::size_t(x)] == tj[std::size_t(y)]) {
+          si[shared] = x;
+          sj[shared] = y;
+          ++shared;
+        }
+    bool meet = false;
+    if (shared == 0) {
+      meet = triangles_meet(V[ti[0]], V[ti[1]], V[ti[2]], V[tj[0]], V[tj[1]], V[tj[2]]);
+    } else if (shared == 1) {
+      const Point3& v = V[ti[std::size_t(si[0])]];
+      meet = triangles_meet_beyond_vertex(
+          v, V[ti[std::size_t((si[0] + 1) % 3)]], V[ti[std::size_t((si[0] + 2) % 3)]],
+          V[tj[std::size_t((sj[0] + 1) % 3)]], V[tj[std::size_t((sj[0] + 2) % 3)]]);
+    } else if (shared == 2) {
+      const int oi = 3 - si[0] - si[1], oj = 3 - sj[0] - sj[1];
+      meet = triangles_overlap_beyond_edge(V[ti[std::size_t(si[0])]], V[ti[std::size_t(si[1])]],
+                                           V[ti[std::size_t(oi)]], V[tj[std::size_t(oj)]]);
+    } else {
+      meet = true;  // the same three vertices twice
+    }
+    if (meet)
+      throw InvalidInput("surface: self-intersection between triangles " + std::to_string(i) +
+                         " and " + std::to_string(j));
+    return true;
+  });
 }
 
 int SurfaceOracle::crossing_weight(const Point3& p, const Point3& q, Index t, Sign s1,
@@ -312,7 +384,9 @@ int SurfaceOracle::crossing_weight(const Point3& p, const Point3& q, Index t, Si
   const auto& V = surface_.vertices;
   const auto& T = surface_.triangles;
   const Point3 &a = V[T[t][0]], &b = V[T[t][1]], &c = V[T[t][2]];
-  const Sign o1 = orient3d(p, q, a, b), o2 = orient3d(p, q, b, c), o3 = orient3d(p, q, c, a);
+  const Sign o1 = orient3d(p, q, a, b), o2 = orient3d(p, q, b, c);
+  if (o1 != o2 && o1 != Sign::ZERO && o2 != Sign::ZERO) return 0;  // misses
+  const Sign o3 = orient3d(p, q, c, a);
   const bool pos = o1 == Sign::POSITIVE || o2 == Sign::POSITIVE || o3 == Sign::POSITIVE;
   const bool neg = o1 == Sign::NEGATIVE || o2 == Sign::NEGATIVE || o3 == Sign::NEGATIVE;
   if (pos && neg) return 0;  // misses
@@ -350,14 +424,19 @@ int SurfaceOracle::winding(const Point3& p) const {
   // the inside): found on the first ray (p on a triangle), then the ray is re-shot inward
   // through the whole model. Without this, boundary points of an axis-aligned box (whose faces
   // are its bounding box's) were all outside, and a cube whose cells all had circumcenters on
-  // its faces came out as an empty mesh.
+  // its faces came out as an empty mesh. At an edge or a vertex the inward direction is behind
+  // the planes of all the triangles through p (minus the sum of their unit outward normals),
+  // tilted by less than its angle to the nearest of those planes: the tilt of a single face's
+  // normal could leave the solid at once through a neighbouring face, and label a point on an
+  // edge of a cube outside.
   bool inward = false;
   Point3 inward_dir{0, 0, 0};
+  double tilt = 0.25;
   for (std::uint64_t attempt = 0;; ++attempt) {
     Point3 dir;
     double len;
     if (inward) {
-      dir = inward_dir + 0.25 * ray_direction(attempt * 7919u + 17u);
+      dir = inward_dir + tilt * ray_direction(attempt * 7919u + 17u);
       len = far_ / norm(dir);
     } else if (attempt == 0 && options_.first_ray_direction) {
       dir = (1.0 / norm(*options_.first_ray_direction)) * *options_.first_ray_direction;
@@ -392,6 +471,26 @@ int SurfaceOracle::winding(const Point3& p) const {
     });
     if (on_surface) {
       inward = true;
+      Point3 sum{0, 0, 0};
+      Point3 u[16];
+      int n_u = 0;
+      tree_.query_box({p, p}, [&](Index t) {
+        const Point3 &a = V[T[t][0]], &b = V[T[t][1]], &c = V[T[t][2]];
+        if (orient3d(a, b, c, p) != Sign::ZERO || !coplanar_point_in_triangle(p, a, b, c))
+          return true;
+        const Point3 n = cross(b - a, c - a);
+        const Point3 out = (double(orientation_[std::size_t(component_[t])]) / norm(n)) * n;
+        sum = sum + out;
+        if (n_u < 16) u[n_u++] = out;
+        return true;
+      });
+      const double len_sum = norm(sum);
+      if (n_u > 1 && len_sum > 0) {
+        inward_dir = (-1.0 / len_sum) * sum;
+        double m = 1.0;
+        for (int i = 0; i < n_u; ++i) m = std::min(m, -dot(inward_dir, u[i]));
+        tilt = m > 0 ? std::min(0.25, 0.5 * m) : 0.25;
+      }
       continue;
     }
     if (!degenerate) return w;
@@ -426,6 +525,10 @@ int SurfaceOracle::label_near(const Point3& p, const Point3& q, int label_q) con
   double tmax = 1.0;
   tree_.query_segment(p, q, tmax, [&](Index t) {
     const Point3 &a = V[T[t][0]], &b = V[T[t][1]], &c = V[T[t][2]];
+    for (std::size_t i = 0; i < 3; ++i)
+      if (std::max(p[i], q[i]) < std::min({a[i], b[i], c[i]}) ||
+          std::min(p[i], q[i]) > std::max({a[i], b[i], c[i]}))
+        return true;  // exact box test: disjoint
     const Sign s1 = orient3d(a, b, c, p), s2 = orient3d(a, b, c, q);
     if (s1 == s2 && s1 != Sign::ZERO) return true;  // one side
     if (s1 == Sign::ZERO || s2 == Sign::ZERO) {
@@ -458,35 +561,65 @@ std::optional<Intersection> SurfaceOracle::first_hit(const Point3& a, const Poin
   double best = std::numeric_limits<double>::infinity(), second = best;
   Index best_tri = NONE;
   bool best_proper = false;
+  Sign best_sa = Sign::ZERO, best_o[3] = {Sign::ZERO, Sign::ZERO, Sign::ZERO};
+  // intersect_from() skips the tree's empty-space test (speed only): a refiner calls it on dual
+  // edges between cells of different labels, which always meet the surface.
   double tmax = 1.0;
-  tree_.query_segment(a, b, tmax, [&](Index tri) {
+  auto visit = [&](Index tri) {
     const Point3 &p = V[T[tri][0]], &q = V[T[tri][1]], &r = V[T[tri][2]];
-    const SegmentTriangle k = segment_triangle(a, b, p, q, r);
-    if (k == SegmentTriangle::Disjoint || k == SegmentTriangle::Coplanar) return true;
-    // The parameter in double from the plane equation; the ends are exact cases.
+    // segment_triangle(a, b, p, q, r) with its plane sides kept for the parameter below; a
+    // segment in the plane (Coplanar) is not reported.
+    for (std::size_t i = 0; i < 3; ++i)
+      if (std::max(a[i], b[i]) < std::min({p[i], q[i], r[i]}) ||
+          std::min(a[i], b[i]) > std::max({p[i], q[i], r[i]}))
+        return true;  // exact box test
+    const Sign sa = orient3d(p, q, r, a), sb = orient3d(p, q, r, b);
+    if (sa == sb) return true;  // one side, or in the plane
     double t;
-    if (orient3d(p, q, r, a) == Sign::ZERO) {
+    bool proper = false;
+    Sign o[3] = {Sign::ZERO, Sign::ZERO, Sign::ZERO};  // the line ab against the edges
+    if (sa == Sign::ZERO) {
+      if (!coplanar_point_in_triangle(a, p, q, r)) return true;
       t = 0.0;
-    } else if (orient3d(p, q, r, b) == Sign::ZERO) {
+    } else if (sb == Sign::ZERO) {
+      if (!coplanar_point_in_triangle(b, p, q, r)) return true;
       t = 1.0;
     } else {
+      // Mixed signs miss (the first two often decide).
+      o[0] = orient3d(a, b, p, q), o[1] = orient3d(a, b, q, r);
+      if (o[0] != o[1] && o[0] != Sign::ZERO && o[1] != Sign::ZERO) return true;
+      o[2] = orient3d(a, b, r, p);
+      const bool pos = o[0] == Sign::POSITIVE || o[1] == Sign::POSITIVE || o[2] == Sign::POSITIVE;
+      const bool neg = o[0] == Sign::NEGATIVE || o[1] == Sign::NEGATIVE || o[2] == Sign::NEGATIVE;
+      if (pos && neg) return true;
+      proper = o[0] != Sign::ZERO && o[1] != Sign::ZERO && o[2] != Sign::ZERO;
+      // The parameter in double from the plane equation.
       const Point3 n = cross(q - p, r - p);
       const double den = dot(n, d);
       t = den != 0.0 ? dot(n, p - a) / den : 0.0;
       t = std::clamp(t, 0.0, 1.0);
     }
-    if (t < best) {
-      second = best;
+    // Ties at one parameter go to the smaller triangle index, so that the result does not depend
+    // on the traversal order. The signs of the best are kept for the contact feature below.
+    if (t < best || (t == best && tri < best_tri)) {
+      if (t < best) {
+        second = best;
+        best_proper = proper;
+      } else {
+        best_proper = false;  // two contacts at one parameter
+      }
       best = t;
       best_tri = tri;
-      best_proper = k == SegmentTriangle::Proper;
+      best_sa = sa;
+      for (int k = 0; k < 3; ++k) best_o[k] = o[k];
     } else if (t == best) {
-      best_proper = false;  // two contacts at one parameter
-    } else if (t > best && t < second) {
+      best_proper = false;
+    } else if (t < second) {
       second = t;
     }
     return true;
-  });
+  };
+  tree_.query_segment(a, b, tmax, visit, label_a == nullptr);
   if (best_tri == NONE) return std::nullopt;
   Intersection r;
   r.t = best;
@@ -494,11 +627,9 @@ std::optional<Intersection> SurfaceOracle::first_hit(const Point3& a, const Poin
     const Point3* v[3] = {&V[T[best_tri][0]], &V[T[best_tri][1]], &V[T[best_tri][2]]};
     const Point3* f[3];
     int n = 0;
-    if (best > 0.0 && best < 1.0) {
-      const Sign o[3] = {orient3d(a, b, *v[0], *v[1]), orient3d(a, b, *v[1], *v[2]),
-                         orient3d(a, b, *v[2], *v[0])};
+    if (best > 0.0 && best < 1.0) {  // a crossing off the plane of either end: signs known
       int local[3];
-      n = contact_feature(o, local);
+      n = contact_feature(best_o, local);
       for (int i = 0; i < n; ++i) f[i] = v[local[i]];
     }
     r.point = crossing_point(a, b, best, f, n);
@@ -509,8 +640,7 @@ std::optional<Intersection> SurfaceOracle::first_hit(const Point3& a, const Poin
   if (best_proper) {
     // Through the open triangle of a surface without self-intersections: the winding number
     // changes by its component's orientation, with the sign winding() gives the crossing.
-    const Sign sa = orient3d(V[T[best_tri][0]], V[T[best_tri][1]], V[T[best_tri][2]], a);
-    r.label_after = r.label_before - side_weight(best_tri, sa);
+    r.label_after = r.label_before - side_weight(best_tri, best_sa);
     return r;
   }
   // The label just past the hit: at the middle of the hit and the next distinct hit (or b).

@@ -104,6 +104,30 @@ TEST_CASE("surface_oracle: inside test is exact on a cube, also on the planes of
   CHECK(checked > 1500);
 }
 
+// A point on the surface gets the closed inside: also on the edges and at the vertices of a cube
+// (the inward re-shot ray must not leave through a neighbouring face), for either orientation.
+TEST_CASE("surface_oracle: points on the faces, edges and vertices of a cube are inside") {
+  for (bool outward : {true, false}) {
+    TriangleSurface s;
+    add_cube(s, {0, 0, 0}, 1.0, outward);
+    const SurfaceOracle o(s);
+    int faces = 0, edges = 0, corners = 0;
+    for (int i = -4; i <= 4; ++i)
+      for (int j = -4; j <= 4; ++j)
+        for (int k = -4; k <= 4; ++k) {
+          const Point3 p{0.25 * i, 0.25 * j, 0.25 * k};
+          const int on = (std::abs(i) == 4) + (std::abs(j) == 4) + (std::abs(k) == 4);
+          if (on == 0) continue;
+          CAPTURE(p);
+          CHECK(o.label(p) == 1);
+          (on == 1 ? faces : on == 2 ? edges : corners) += 1;
+        }
+    CHECK(faces == 294);
+    CHECK(edges == 84);
+    CHECK(corners == 8);
+  }
+}
+
 TEST_CASE("surface_oracle: a label ray through an edge or a vertex is detected and re-shot") {
   TriangleSurface s;
   add_cube(s, {0, 0, 0}, 1.0);
@@ -478,6 +502,27 @@ TEST_CASE("surface_oracle: label_near agrees with label, also through edges and 
     const SurfaceOracle o(io::read_obj(TESSERA_SHARED_DATA_DIR "/meshes/" + name));
     const Box3 b = o.bbox();
     CHECK(check_pairs(o, b.lo.x, b.hi.x, 0.1 * (b.hi.x - b.lo.x), 3000) > 50);
+    // Short pairs (within a cell or two of the tree's empty-space grid) near the surface: q
+    // next to a vertex.
+    const auto& V = o.surface().vertices;
+    const double r = 0.004 * (b.hi.x - b.lo.x);
+    std::uniform_int_distribution<std::size_t> pick(0, V.size() - 1);
+    std::uniform_real_distribution<double> w(-r, r);
+    int differ = 0, agree_far = 0;
+    for (int i = 0; i < 4000; ++i) {
+      const Point3 q = V[pick(rng)] + Point3{w(rng), w(rng), w(rng)};
+      const Point3 p = q + Point3{w(rng), w(rng), w(rng)};
+      const int lq = o.label(q), lp = o.label(p);
+      REQUIRE(o.label_near(p, q, lq) == lp);
+      differ += lp != lq;
+      // The same offset at a point mapped towards the box corner (mostly off the surface).
+      const Point3 q2 = b.lo + 0.5 * (q - b.lo), p2 = q2 + (p - q);
+      const int lq2 = o.label(q2);
+      REQUIRE(o.label_near(p2, q2, lq2) == o.label(p2));
+      agree_far += o.label(p2) == lq2;
+    }
+    CHECK(differ > 100);
+    CHECK(agree_far > 3000);
   }
   TriangleSurface nested;
   add_cube(nested, {0, 0, 0}, 1.0);

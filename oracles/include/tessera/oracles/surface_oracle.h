@@ -24,7 +24,9 @@
 /// meets an edge or a vertex or its end lies in a triangle's plane (decided exactly), another
 /// tilt is tried.
 /// A point on the surface gets the label on the side the ray leaves it towards (one of the two
-/// adjacent labels).
+/// adjacent labels): the side behind the surface, re-shot behind the planes of all the
+/// triangles through the point (so the closed inside also on edges and at vertices of a convex
+/// corner).
 ///
 /// intersect(a, b): first triangle met by the closed segment (exact decision; a segment lying in
 /// a triangle's plane is not reported by that triangle), point computed in double from the plane
