@@ -936,31 +936,28 @@ Index Triangulation3::insert(const WeightedPoint3& wp, Index hint, InsertOutcome
 
 Index Triangulation3::insert_unless(const Point3& p, Index hint, const ConflictVeto& veto,
                                     InsertOutcome* outcome) {
+  // Before the first cell insert() may run several pending insertions: no veto there.
   if (!built_) return insert(p, hint, outcome);
-  check_finite(p, 0.0, 0);
-  const Index v = add_vertex_(p, 0.0, VertexState::pending);
   struct Reset {
     const ConflictVeto*& slot;
     ~Reset() { slot = nullptr; }
   } reset{veto_};
   veto_ = &veto;
-  const InsertOutcome out = insert_vertex_(v, hint);
-  veto_ = nullptr;
+  InsertOutcome out = InsertOutcome::inserted;
+  const Index v = insert(p, hint, &out);
   if (outcome) *outcome = out;
-  if (out == InsertOutcome::vetoed) {
-    // v is the last slot and nothing refers to it: drop it.
-    TESSERA_ASSERT(Index(points_.size()) == v + 1);
-    points_.pop_back();
-    if (is_regular()) {
-      weights_.pop_back();
-      hidden_next_.pop_back();
-    }
-    vertex_cell_.pop_back();
-    vertex_state_.pop_back();
-    vertex_tag_.pop_back();
-    return NONE;
+  if (out != InsertOutcome::vetoed) return v;
+  // v is the last slot and nothing refers to it: drop it.
+  TESSERA_ASSERT(Index(points_.size()) == v + 1);
+  points_.pop_back();
+  if (is_regular()) {
+    weights_.pop_back();
+    hidden_next_.pop_back();
   }
-  return out == InsertOutcome::duplicate ? vertex_cell_[v] : v;
+  vertex_cell_.pop_back();
+  vertex_state_.pop_back();
+  vertex_tag_.pop_back();
+  return NONE;
 }
 
 }  // namespace tessera::delaunay

@@ -9,6 +9,14 @@
 
 namespace tessera::oracles {
 
+namespace {
+// Half the surface area of the box [lo, hi] (the SAH cost weight).
+double box_half_area(const Point3& lo, const Point3& hi) {
+  const Point3 e = hi - lo;
+  return e.x * e.y + e.y * e.z + e.z * e.x;
+}
+}  // namespace
+
 void AabbTree::build(const std::vector<Box3>& boxes, double inflate, int leaf_size) {
   TESSERA_ASSERT(inflate >= 0 && leaf_size >= 1);
   TESSERA_ASSERT(boxes.size() < (std::size_t(1) << 31));
@@ -91,10 +99,6 @@ Index AabbTree::build_range(std::vector<BinaryNode>& out, std::vector<BuildItem>
           bhi[bin][i] = std::max(bhi[bin][i], b.hi[i]);
         }
       }
-      auto area = [](const Point3& lo, const Point3& hi) {
-        const Point3 e = hi - lo;
-        return e.x * e.y + e.y * e.z + e.z * e.x;
-      };
       double right_area[kBins];
       Index right_count[kBins];
       {
@@ -104,7 +108,7 @@ Index AabbTree::build_range(std::vector<BinaryNode>& out, std::vector<BuildItem>
           for (std::size_t k = 0; k < 3; ++k)
             lo[k] = std::min(lo[k], blo[i][k]), hi[k] = std::max(hi[k], bhi[i][k]);
           n += count[i];
-          right_area[i] = n ? area(lo, hi) : 0.0;
+          right_area[i] = n ? box_half_area(lo, hi) : 0.0;
           right_count[i] = n;
         }
       }
@@ -116,7 +120,7 @@ Index AabbTree::build_range(std::vector<BinaryNode>& out, std::vector<BuildItem>
         n += count[i];
         if (n == 0 || right_count[i + 1] == 0) continue;
         const double cost =
-            area(lo, hi) * double(n) + right_area[i + 1] * double(right_count[i + 1]);
+            box_half_area(lo, hi) * double(n) + right_area[i + 1] * double(right_count[i + 1]);
         if (cost < best) best = cost, best_axis = int(axis), best_split = i;
       }
     }
@@ -169,8 +173,7 @@ Index AabbTree::collapse(const std::vector<BinaryNode>& bin, Index b) {
       for (int k = 0; k < n; ++k) {
         const BinaryNode& c = bin[kids[k]];
         if (c.count > 0) continue;
-        const Point3 e = c.hi - c.lo;
-        const double s = e.x * e.y + e.y * e.z + e.z * e.x;
+        const double s = box_half_area(c.lo, c.hi);
         if (s > area) area = s, best = k;
       }
       if (best < 0) break;

@@ -63,8 +63,8 @@ LabelImageOracle::LabelImageOracle(LabelImage image, const LabelImageOptions& op
   else lab16_.assign(image_.labels.begin(), image_.labels.end());
   for (std::size_t i = 0; i < 3; ++i) inv_spacing_[i] = 1.0 / image_.spacing[i];
   for (std::size_t i = 0; i < 3; ++i) {
-    box_.lo[i] = image_.origin[i] - 0.5 * image_.spacing[i];
-    box_.hi[i] = image_.origin[i] + (double(d[i]) - 0.5) * image_.spacing[i];
+    box_.lo[i] = face_coord(i, 0.0);
+    box_.hi[i] = face_coord(i, double(d[i]));
   }
   sphere_ = {0.5 * (box_.lo + box_.hi), 0.5 * distance(box_.lo, box_.hi) * (1 + 1e-12)};
 }
@@ -94,10 +94,6 @@ inline int max_weight_label(const int l[8], const double w[8]) {
     if (wsum[k] > wsum[best] || (wsum[k] == wsum[best] && labs[k] < labs[best])) best = k;
   return labs[best];
 }
-
-}  // namespace
-
-namespace {
 
 // The label of a mixed cell from its 8 corner labels and weights: two labels by sums in corner
 // order (the same sums and tie rule as max_weight_label), else max_weight_label.

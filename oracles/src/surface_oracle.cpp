@@ -76,6 +76,28 @@ Point3 crossing_point(const Point3& a, const Point3& b, double t, const Point3* 
   return x;
 }
 
+// Exact: the bounding boxes of segment ab and triangle pqr are disjoint (no orient3d needed).
+bool boxes_apart(const Point3& a, const Point3& b, const Point3& p, const Point3& q, const Point3& r) {
+  for (std::size_t i = 0; i < 3; ++i)
+    if (std::max(a[i], b[i]) < std::min({p[i], q[i], r[i]}) ||
+        std::min(a[i], b[i]) > std::max({p[i], q[i], r[i]}))
+      return true;
+  return false;
+}
+
+// The exact signs o[k] of the line ab against the edges (v_k, v_k+1) of triangle pqr; false when
+// the line misses the closed triangle (mixed signs; the first two often decide, then o[2] is
+// not computed).
+bool line_meets_triangle(const Point3& a, const Point3& b, const Point3& p, const Point3& q,
+                         const Point3& r, Sign o[3]) {
+  o[0] = orient3d(a, b, p, q), o[1] = orient3d(a, b, q, r);
+  if (o[0] != o[1] && o[0] != Sign::ZERO && o[1] != Sign::ZERO) return false;
+  o[2] = orient3d(a, b, r, p);
+  const bool pos = o[0] == Sign::POSITIVE || o[1] == Sign::POSITIVE || o[2] == Sign::POSITIVE;
+  const bool neg = o[0] == Sign::NEGATIVE || o[1] == Sign::NEGATIVE || o[2] == Sign::NEGATIVE;
+  return !(pos && neg);
+}
+
 // The feature of a triangle that a segment meeting it (not in its plane) goes through, from the
 // exact signs o[k] of the segment against its edges k = (v_k, v_k+1): its local vertices are
 // written to f, their number returned (3: the open triangle, 2: an edge, 1: a vertex).
@@ -384,13 +406,9 @@ int SurfaceOracle::crossing_weight(const Point3& p, const Point3& q, Index t, Si
   const auto& V = surface_.vertices;
   const auto& T = surface_.triangles;
   const Point3 &a = V[T[t][0]], &b = V[T[t][1]], &c = V[T[t][2]];
-  const Sign o1 = orient3d(p, q, a, b), o2 = orient3d(p, q, b, c);
-  if (o1 != o2 && o1 != Sign::ZERO && o2 != Sign::ZERO) return 0;  // misses
-  const Sign o3 = orient3d(p, q, c, a);
-  const bool pos = o1 == Sign::POSITIVE || o2 == Sign::POSITIVE || o3 == Sign::POSITIVE;
-  const bool neg = o1 == Sign::NEGATIVE || o2 == Sign::NEGATIVE || o3 == Sign::NEGATIVE;
-  if (pos && neg) return 0;  // misses
-  if (o1 == Sign::ZERO || o2 == Sign::ZERO || o3 == Sign::ZERO) {
+  Sign o[3];
+  if (!line_meets_triangle(p, q, a, b, c, o)) return 0;  // misses
+  if (o[0] == Sign::ZERO || o[1] == Sign::ZERO || o[2] == Sign::ZERO) {
     degenerate = true;  // through an edge or a vertex
     return 0;
   }
@@ -525,10 +543,7 @@ int SurfaceOracle::label_near(const Point3& p, const Point3& q, int label_q) con
   double tmax = 1.0;
   tree_.query_segment(p, q, tmax, [&](Index t) {
     const Point3 &a = V[T[t][0]], &b = V[T[t][1]], &c = V[T[t][2]];
-    for (std::size_t i = 0; i < 3; ++i)
-      if (std::max(p[i], q[i]) < std::min({a[i], b[i], c[i]}) ||
-          std::min(p[i], q[i]) > std::max({a[i], b[i], c[i]}))
-        return true;  // exact box test: disjoint
+    if (boxes_apart(p, q, a, b, c)) return true;
     const Sign s1 = orient3d(a, b, c, p), s2 = orient3d(a, b, c, q);
     if (s1 == s2 && s1 != Sign::ZERO) return true;  // one side
     if (s1 == Sign::ZERO || s2 == Sign::ZERO) {
@@ -569,10 +584,7 @@ std::optional<Intersection> SurfaceOracle::first_hit(const Point3& a, const Poin
     const Point3 &p = V[T[tri][0]], &q = V[T[tri][1]], &r = V[T[tri][2]];
     // segment_triangle(a, b, p, q, r) with its plane sides kept for the parameter below; a
     // segment in the plane (Coplanar) is not reported.
-    for (std::size_t i = 0; i < 3; ++i)
-      if (std::max(a[i], b[i]) < std::min({p[i], q[i], r[i]}) ||
-          std::min(a[i], b[i]) > std::max({p[i], q[i], r[i]}))
-        return true;  // exact box test
+    if (boxes_apart(a, b, p, q, r)) return true;
     const Sign sa = orient3d(p, q, r, a), sb = orient3d(p, q, r, b);
     if (sa == sb) return true;  // one side, or in the plane
     double t;
@@ -585,13 +597,7 @@ std::optional<Intersection> SurfaceOracle::first_hit(const Point3& a, const Poin
       if (!coplanar_point_in_triangle(b, p, q, r)) return true;
       t = 1.0;
     } else {
-      // Mixed signs miss (the first two often decide).
-      o[0] = orient3d(a, b, p, q), o[1] = orient3d(a, b, q, r);
-      if (o[0] != o[1] && o[0] != Sign::ZERO && o[1] != Sign::ZERO) return true;
-      o[2] = orient3d(a, b, r, p);
-      const bool pos = o[0] == Sign::POSITIVE || o[1] == Sign::POSITIVE || o[2] == Sign::POSITIVE;
-      const bool neg = o[0] == Sign::NEGATIVE || o[1] == Sign::NEGATIVE || o[2] == Sign::NEGATIVE;
-      if (pos && neg) return true;
+      if (!line_meets_triangle(a, b, p, q, r, o)) return true;
       proper = o[0] != Sign::ZERO && o[1] != Sign::ZERO && o[2] != Sign::ZERO;
       // The parameter in double from the plane equation.
       const Point3 n = cross(q - p, r - p);
@@ -678,10 +684,8 @@ std::size_t SurfaceOracle::intersect_all(const Point3& a, const Point3& b, Inter
       h.k1 = NONE;
       h.k2 = s1 == Sign::ZERO ? 0 : 1;
     } else {
-      const Sign o[3] = {orient3d(a, b, p, q), orient3d(a, b, q, r), orient3d(a, b, r, p)};
-      const bool pos = o[0] == Sign::POSITIVE || o[1] == Sign::POSITIVE || o[2] == Sign::POSITIVE;
-      const bool neg = o[0] == Sign::NEGATIVE || o[1] == Sign::NEGATIVE || o[2] == Sign::NEGATIVE;
-      if (pos && neg) return true;
+      Sign o[3];
+      if (!line_meets_triangle(a, b, p, q, r, o)) return true;
       const Index iv[3] = {i0, i1, i2};
       int local[3];
       const int nf = contact_feature(o, local);

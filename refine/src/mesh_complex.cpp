@@ -140,25 +140,22 @@ void MeshComplex::insert_far_points() {
 
 Index MeshComplex::insert(const Point3& p, Index hint, VertexKind kind,
                           delaunay::InsertOutcome* outcome) {
+  return insert_with(p, hint, kind, nullptr, outcome);
+}
+
+Index MeshComplex::insert_unless(const Point3& p, Index hint, VertexKind kind,
+                                 const delaunay::ConflictVeto& veto, delaunay::InsertOutcome* outcome) {
+  return insert_with(p, hint, kind, &veto, outcome);
+}
+
+Index MeshComplex::insert_with(const Point3& p, Index hint, VertexKind kind,
+                               const delaunay::ConflictVeto* veto, delaunay::InsertOutcome* outcome) {
   // The kind must be known before the complex evaluates the new cells, i.e. inside the
   // insertion: give it to the vertex slot the insertion will use.
   collector_->begin();
   rc_.set_vertex_kind(dt_.vertex_capacity(), kind);
   delaunay::InsertOutcome out = delaunay::InsertOutcome::inserted;
-  const Index v = dt_.insert(p, hint, &out);
-  if (outcome) *outcome = out;
-  collector_->finish();
-  if (out != delaunay::InsertOutcome::inserted) return NONE;
-  TESSERA_ASSERT_MSG(rc_.vertex_kind(v) == kind, "MeshComplex: vertex slot not the expected one");
-  return v;
-}
-
-Index MeshComplex::insert_unless(const Point3& p, Index hint, VertexKind kind,
-                                 const delaunay::ConflictVeto& veto, delaunay::InsertOutcome* outcome) {
-  collector_->begin();
-  rc_.set_vertex_kind(dt_.vertex_capacity(), kind);
-  delaunay::InsertOutcome out = delaunay::InsertOutcome::inserted;
-  const Index v = dt_.insert_unless(p, hint, veto, &out);
+  const Index v = veto ? dt_.insert_unless(p, hint, *veto, &out) : dt_.insert(p, hint, &out);
   if (outcome) *outcome = out;
   collector_->finish();
   if (out != delaunay::InsertOutcome::inserted) return NONE;

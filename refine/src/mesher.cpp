@@ -95,7 +95,9 @@ class Refiner {
 
  private:
   void bootstrap();
-  Index insert(const Point3& p, Index hint, VertexKind kind);
+  // Inserts p and absorbs the changes; NONE for a duplicate or when `veto` refused it.
+  Index insert(const Point3& p, Index hint, VertexKind kind,
+               const delaunay::ConflictVeto* veto = nullptr);
   void absorb();
   // 0 = good, 1 = bad by a size/shape/distance criterion, 2 = bad: a vertex off the surface.
   int facet_badness(const SurfaceFacet& f) const;
@@ -124,9 +126,12 @@ class Refiner {
   std::size_t iterations_ = 0;
 };
 
-Index Refiner::insert(const Point3& p, Index hint, VertexKind kind) {
+Index Refiner::insert(const Point3& p, Index hint, VertexKind kind,
+                      const delaunay::ConflictVeto* veto) {
   delaunay::InsertOutcome outcome = delaunay::InsertOutcome::inserted;
-  const Index v = mc_.insert(p, hint, kind, &outcome);
+  const Index v = veto ? mc_.insert_unless(p, hint, kind, *veto, &outcome)
+                       : mc_.insert(p, hint, kind, &outcome);
+  if (outcome == delaunay::InsertOutcome::vetoed) return NONE;
   if (outcome != delaunay::InsertOutcome::inserted) {
     ++duplicates_;
     return NONE;
@@ -225,20 +230,12 @@ void Refiner::refine_cell(Index c) {
     return worst != NONE;
   };
   const std::uint32_t stamp = rc_.stamp(c);
-  delaunay::InsertOutcome outcome = delaunay::InsertOutcome::inserted;
-  mc_.insert_unless(p, c, VertexKind::Volume, veto, &outcome);
-  if (outcome == delaunay::InsertOutcome::vetoed) {
+  insert(p, c, VertexKind::Volume, &veto);
+  if (worst != NONE) {  // vetoed: refine the encroached facet instead
     ++encroachments_;
     if (refine_facet(worst) && dt_.is_cell_alive(c) && rc_.stamp(c) == stamp)
       cell_queue_.push({rc_.circumradius2(c), c, stamp});  // still bad: try again later
-    return;
   }
-  if (outcome != delaunay::InsertOutcome::inserted) {
-    ++duplicates_;
-    return;
-  }
-  absorb();
-  ++volume_inserted_;
 }
 
 bool Refiner::out_of_budget() {

@@ -90,6 +90,9 @@ class MeshComplex {
 
  private:
   struct Collector;
+  /// insert() and insert_unless(): veto null for a plain insertion.
+  Index insert_with(const Point3& p, Index hint, VertexKind kind, const delaunay::ConflictVeto* veto,
+                    delaunay::InsertOutcome* outcome);
 
   const oracles::Oracle& oracle_;
   delaunay::Triangulation3 dt_;
