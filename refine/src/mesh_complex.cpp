@@ -15,7 +15,8 @@ namespace tessera::refine {
 struct MeshComplex::Collector : public delaunay::Triangulation3Observer {
   explicit Collector(MeshComplex& mc) : mc(mc) {}
   MeshComplex& mc;
-  std::vector<Index> destroyed, created, pending, ids;
+  std::vector<Index> destroyed, created, pending, ids, fresh;
+  bool history = true;  // record destroyed / created cells and facet keys (record_history)
   std::vector<int> destroyed_labels;
   std::vector<std::array<Index, 4>> destroyed_vertices;
   std::vector<FacetKey> released, created_keys;
@@ -38,6 +39,7 @@ struct MeshComplex::Collector : public delaunay::Triangulation3Observer {
   void cells_destroyed(std::span<const Index> cells) override {
     const RestrictedComplex& rc = mc.rc_;
     pending.assign(cells.begin(), cells.end());
+    if (!history) return;
     // A facet between two destroyed cells is one release: collect record ids once each.
     ids.clear();
     for (Index c : cells)
@@ -58,22 +60,24 @@ struct MeshComplex::Collector : public delaunay::Triangulation3Observer {
     }
   }
   void cells_created(std::span<const Index> cells) override {
-    for (Index c : cells) {
-      if (c >= created_in.size()) created_in.resize(std::max<std::size_t>(c + 1, 2 * created_in.size()), 0);
-      created_in[c] = op;
+    if (history) {
+      for (Index c : cells) {
+        if (c >= created_in.size()) created_in.resize(std::max<std::size_t>(c + 1, 2 * created_in.size()), 0);
+        created_in[c] = op;
+      }
+      created.insert(created.end(), cells.begin(), cells.end());
     }
     ++pairs;
-    created.insert(created.end(), cells.begin(), cells.end());
-    apply(pending, std::vector<Index>(cells.begin(), cells.end()));
+    fresh.assign(cells.begin(), cells.end());
+    apply(pending, fresh);
     pending.clear();
   }
   void apply(const std::vector<Index>& d, const std::vector<Index>& c) {
     mc.rc_.update(d, c, sub);
     ComplexChanges& all = mc.changes_;
-    for (Index id : sub.new_facets) {
-      all.new_facets.push_back(id);
-      created_keys.push_back(mc.key(id));
-    }
+    all.new_facets.insert(all.new_facets.end(), sub.new_facets.begin(), sub.new_facets.end());
+    if (history)
+      for (Index id : sub.new_facets) created_keys.push_back(mc.key(id));
     all.new_cells.insert(all.new_cells.end(), sub.new_cells.begin(), sub.new_cells.end());
     all.touched_vertices.insert(all.touched_vertices.end(), sub.touched_vertices.begin(),
                                 sub.touched_vertices.end());
@@ -82,11 +86,13 @@ struct MeshComplex::Collector : public delaunay::Triangulation3Observer {
   // lists of the changes restricted to what still exists.
   void finish() {
     const auto& dt = mc.dt_;
-    std::sort(created.begin(), created.end());
-    created.erase(std::unique(created.begin(), created.end()), created.end());
-    std::erase_if(created, [&](Index c) { return !dt.is_cell_alive(c) || !made_here(c); });
-    std::sort(released.begin(), released.end());
-    std::sort(created_keys.begin(), created_keys.end());
+    if (history) {
+      std::sort(created.begin(), created.end());
+      created.erase(std::unique(created.begin(), created.end()), created.end());
+      std::erase_if(created, [&](Index c) { return !dt.is_cell_alive(c) || !made_here(c); });
+      std::sort(released.begin(), released.end());
+      std::sort(created_keys.begin(), created_keys.end());
+    }
     ComplexChanges& all = mc.changes_;
     if (pairs > 1) {  // one pair: changes_ is exactly that update's
       std::erase_if(all.new_facets, [&](Index id) { return !mc.rc_.facet(id).alive; });
@@ -104,6 +110,13 @@ MeshComplex::MeshComplex(const oracles::Oracle& oracle, delaunay::Triangulation3
     : oracle_(oracle), dt_(kind), rc_(dt_, oracle), collector_(std::make_unique<Collector>(*this)) {}
 
 MeshComplex::~MeshComplex() { dt_.set_observer(nullptr); }
+
+void MeshComplex::record_history(bool on) {
+  collector_->history = on;
+  collector_->begin();  // no stale history from before the switch
+}
+
+bool MeshComplex::records_history() const { return collector_->history; }
 
 FacetKey MeshComplex::key(Index id) const {
   const SurfaceFacet& f = rc_.facet(id);

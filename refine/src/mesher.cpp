@@ -365,6 +365,14 @@ MeshResult mesh_domain(const oracles::Oracle& oracle, const MeshOptions& options
 MeshResult mesh_domain(MeshComplex& complex, const MeshOptions& options) {
   validate(options.facet);
   if (!options.surface_only) validate(options.cell);
+  // The refiner reads only changes(): no operation history while it runs (restored after, for
+  // the optimizers that may follow on the same complex).
+  struct HistoryOff {
+    MeshComplex& mc;
+    bool was;
+    explicit HistoryOff(MeshComplex& m) : mc(m), was(m.records_history()) { mc.record_history(false); }
+    ~HistoryOff() { mc.record_history(was); }
+  } history_off(complex);
   Refiner r(complex, options);
   MeshResult res = r.run();
   // Never hand back an empty mesh as a success: it means the oracle labelled every cell outside

@@ -77,3 +77,39 @@ TEST_CASE("mesh_complex: moves report the surface change and moving back restore
   std::string msg;
   CHECK_MESSAGE(mc.complex().validate(msg), msg);
 }
+
+TEST_CASE("mesh_complex: without history the complex changes the same way, and the history is empty") {
+  const auto oracle = oracles::ImplicitOracle::from_catalog("sphere");
+  refine::MeshComplex a(oracle), b(oracle);
+  refine::mesh_domain(a, coarse());
+  refine::mesh_domain(b, coarse());
+  CHECK(a.records_history());  // mesh_domain turns it off while refining and restores it
+  CHECK(b.records_history());
+  b.record_history(false);
+  const auto& dt = a.triangulation();
+  std::size_t moves = 0;
+  for (Index v = 0; v < dt.vertex_capacity() && moves < 20; ++v) {
+    if (!dt.is_vertex(v) || a.complex().vertex_kind(v) != refine::VertexKind::Surface) continue;
+    ++moves;
+    const Point3 p = 0.9 * dt.point(v);
+    REQUIRE(a.move(v, p) == v);
+    REQUIRE(b.move(v, p) == v);
+    CHECK(!a.released_facets().empty());
+    CHECK(!a.destroyed_cells().empty());
+    CHECK(b.released_facets().empty());
+    CHECK(b.created_facets().empty());
+    CHECK(b.destroyed_cells().empty());
+    CHECK(b.created_cells().empty());
+    CHECK(a.changes().new_facets.size() == b.changes().new_facets.size());
+    CHECK(a.changes().new_cells == b.changes().new_cells);
+    CHECK(facets(a) == facets(b));
+  }
+  CHECK(moves == 20);
+  b.record_history(true);
+  const Index v = a.far_vertices() + 5;
+  a.move(v, 0.5 * dt.point(v));
+  b.move(v, 0.5 * b.triangulation().point(v));
+  CHECK(a.released_facets() == b.released_facets());
+  CHECK(a.created_facets() == b.created_facets());
+  CHECK(a.destroyed_cells() == b.destroyed_cells());
+}

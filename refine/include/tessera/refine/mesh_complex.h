@@ -66,6 +66,14 @@ class MeshComplex {
 
   /// What the last operation changed in the complex.
   const ComplexChanges& changes() const { return changes_; }
+
+  /// Whether operations keep the history read by the accessors below (destroyed_cells() ...
+  /// created_facets(), surface_changed()). On by default (the optimizers need it); a refiner
+  /// that reads only changes() turns it off: sorting the released and created facet keys and
+  /// copying the destroyed cells was about 10% of a small volume run. While off, those
+  /// accessors return empty lists.
+  void record_history(bool on);
+  bool records_history() const;
   /// Cells destroyed / created by the last operation (ids of the triangulation).
   const std::vector<Index>& destroyed_cells() const;
   const std::vector<Index>& created_cells() const;
