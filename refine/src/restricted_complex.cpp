@@ -381,7 +381,10 @@ bool RestrictedComplex::vertex_on_junction(Index v) const {
 bool RestrictedComplex::vertex_is_manifold(Index v) const {
   const std::vector<Index>& list = vertex_facets(v);
   if (list.empty()) return true;
-  // The link of v: one edge (a, b) per incident facet.
+  // The link of v: one edge (a, b) per incident facet. v is manifold iff the link is one cycle:
+  // walk it from the first edge; every vertex reached must lie on exactly two link edges (the
+  // one the walk came along and the next), and the walk must close after using every edge.
+  // (A vertex off the walk would leave an edge unused.) About n^2 / 2 comparisons for n edges.
   thread_local std::vector<std::array<Index, 2>> link;
   link.clear();
   for (Index id : list) {
@@ -392,33 +395,29 @@ bool RestrictedComplex::vertex_is_manifold(Index v) const {
       if (w != v) e[j++] = w;
     link.push_back(e);
   }
-  // Every link vertex must have degree two.
-  for (const auto& e : link)
-    for (Index w : e) {
-      int deg = 0;
-      for (const auto& g : link) deg += (g[0] == w) + (g[1] == w);
-      if (deg != 2) return false;
-    }
-  // And the link must be one cycle: walk it from the first edge.
-  std::size_t steps = 1;
-  Index prev = link[0][0], cur = link[0][1];
-  std::size_t cur_edge = 0;
-  while (cur != link[0][0]) {
-    std::size_t next = NONE;
-    for (std::size_t i = 0; i < link.size(); ++i)
-      if (i != cur_edge && (link[i][0] == cur || link[i][1] == cur)) {
-        next = i;
-        break;
+  const std::size_t n = link.size();
+  // The edge other than `from` that contains w, or NONE when w is not on exactly two edges.
+  auto other_edge = [&](Index w, std::size_t from) {
+    std::size_t next = NONE, count = 0;
+    for (std::size_t i = 0; i < n; ++i)
+      if (link[i][0] == w || link[i][1] == w) {
+        ++count;
+        if (i != from) next = i;
       }
+    return count == 2 ? next : std::size_t(NONE);
+  };
+  const Index start = link[0][0];
+  if (other_edge(start, 0) == NONE) return false;
+  Index cur = link[0][1];
+  std::size_t cur_edge = 0, steps = 1;
+  while (cur != start) {
+    const std::size_t next = other_edge(cur, cur_edge);
     if (next == NONE) return false;
-    const Index other = link[next][0] == cur ? link[next][1] : link[next][0];
-    prev = cur;
-    cur = other;
+    cur = link[next][0] == cur ? link[next][1] : link[next][0];
     cur_edge = next;
-    if (++steps > link.size()) return false;
+    if (++steps > n) return false;
   }
-  (void)prev;
-  return steps == link.size();
+  return steps == n;
 }
 
 }  // namespace tessera::refine

@@ -5,6 +5,8 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <map>
+#include <set>
 #include <random>
 #include <span>
 
@@ -110,6 +112,60 @@ TEST_CASE("restricted_complex: vertex links of a refined sphere are disks") {
   }
   CHECK(with_facets > 1500);
   CHECK(bad == 0);
+}
+
+// vertex_is_manifold walks the link once; the reference here counts link degrees and link
+// components separately (manifold iff every link vertex has degree 2 and the link is connected).
+TEST_CASE("restricted_complex: vertex_is_manifold agrees with degrees and components of the link") {
+  int manifold = 0, not_manifold = 0;
+  for (const char* name : {"torus", "tangle", "genus2"}) {
+    Fixture fx(name);
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<double> u(-1.3, 1.3);
+    for (const auto& ip : fx.oracle.initial_points(60)) fx.insert(ip.point, refine::VertexKind::Surface);
+    for (int round = 0; round < 6; ++round) {
+      for (int i = 0; i < 60; ++i) {
+        const Point3 p{u(rng), u(rng), u(rng)};
+        fx.insert(p, fx.oracle.label(p) ? refine::VertexKind::Volume : refine::VertexKind::Surface);
+      }
+      for (Index v = 0; v < fx.dt.vertex_capacity(); ++v) {
+        if (!fx.dt.is_vertex(v)) continue;
+        const auto& list = fx.rc.vertex_facets(v);
+        if (list.empty()) continue;
+        std::vector<std::array<Index, 2>> link;
+        for (Index id : list) {
+          std::array<Index, 2> e{};
+          int j = 0;
+          for (Index w : fx.rc.facet(id).v)
+            if (w != v) e[std::size_t(j++)] = w;
+          link.push_back(e);
+        }
+        std::map<Index, int> degree;
+        std::map<Index, Index> parent;
+        auto find = [&](Index x) {
+          while (parent[x] != x) x = parent[x];
+          return x;
+        };
+        for (const auto& e : link)
+          for (Index w : e) {
+            ++degree[w];
+            parent.emplace(w, w);
+          }
+        for (const auto& e : link) parent[find(e[0])] = find(e[1]);
+        bool expected = true;
+        for (const auto& [w, d] : degree) expected = expected && d == 2;
+        std::set<Index> roots;
+        for (const auto& [w, d] : degree) roots.insert(find(w));
+        expected = expected && roots.size() == 1;
+        const bool got = fx.rc.vertex_is_manifold(v);
+        CHECK(got == expected);
+        (got ? manifold : not_manifold) += 1;
+      }
+    }
+  }
+  // Coarse samples: both answers occur.
+  CHECK(manifold > 100);
+  CHECK(not_manifold > 20);
 }
 
 // An exactly flat cell (four coplanar cocircular vertices, admitted by symbolic perturbation)
