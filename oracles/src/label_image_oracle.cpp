@@ -73,112 +73,6 @@ int LabelImageOracle::label(const Point3& p) const {
   return options_.interpolation == LabelInterpolation::Trilinear ? trilinear_label(p) : nearest_label(p);
 }
 
-namespace {
-
-// The label of largest total weight among 8 corners (ties: the smaller label).
-inline int max_weight_label(const int l[8], const double w[8]) {
-  int labs[8];
-  double wsum[8];
-  int n = 0;
-  for (int c = 0; c < 8; ++c) {
-    int k = 0;
-    while (k < n && labs[k] != l[c]) ++k;
-    if (k == n) {
-      labs[n] = l[c];
-      wsum[n++] = 0.0;
-    }
-    wsum[k] += w[c];
-  }
-  int best = 0;
-  for (int k = 1; k < n; ++k)
-    if (wsum[k] > wsum[best] || (wsum[k] == wsum[best] && labs[k] < labs[best])) best = k;
-  return labs[best];
-}
-
-// The label of a mixed cell from its 8 corner labels and weights: two labels by sums in corner
-// order (the same sums and tie rule as max_weight_label), else max_weight_label.
-inline int mixed_label(const int l[8], const double w[8]) {
-  int lb = l[0];
-  bool two = true;
-  for (int c = 1; c < 8; ++c) {
-    if (l[c] == l[0]) continue;
-    if (lb == l[0]) lb = l[c];
-    two = two && l[c] == lb;
-  }
-  if (!two) return max_weight_label(l, w);
-  double wa = 0.0, wb = 0.0;
-  for (int c = 0; c < 8; ++c) {
-    const bool is_a = l[c] == l[0];
-    wa += is_a ? w[c] : 0.0;
-    wb += is_a ? 0.0 : w[c];
-  }
-  return (wb > wa || (wb == wa && lb < l[0])) ? lb : l[0];
-}
-
-}  // namespace
-
-template <class T>
-int LabelImageOracle::trilinear_label_in(const T* lab, const Point3& p) const {
-  long i0[3];
-  double f[3];
-  for (std::size_t i = 0; i < 3; ++i) {
-    // Voxel centres at integers. A product by the reciprocal spacing and a floor by truncation:
-    // the division and libm's floor (no SSE4.1 in the baseline ISA) were the critical path.
-    const double u = (p[i] - image_.origin[i]) * inv_spacing_[i];
-    if (!(u > -1.0 && u < double(image_.dims[i]))) return 0;  // also rejects NaN
-    const long t = long(u);
-    i0[i] = t - long(double(t) > u);
-    f[i] = u - double(i0[i]);
-  }
-  const auto& dm = image_.dims;
-  int l[8];
-  const bool interior = i0[0] >= 0 && i0[1] >= 0 && i0[2] >= 0 && i0[0] + 1 < long(dm[0]) &&
-                        i0[1] + 1 < long(dm[1]) && i0[2] + 1 < long(dm[2]);
-  if (interior) {
-    // Interior cells (the common case): the eight corner labels by strides.
-    const std::size_t sy = dm[0], sz = dm[0] * dm[1];
-    const T* v = lab + image_.index(std::size_t(i0[0]), std::size_t(i0[1]), std::size_t(i0[2]));
-    if constexpr (sizeof(T) == 1) {
-      // The eight bytes in one word (corner c in byte c): the uniform test is one comparison,
-      // and no array is stored and reloaded on the way.
-      std::uint16_t r[4];
-      std::memcpy(&r[0], v, 2);
-      std::memcpy(&r[1], v + sy, 2);
-      std::memcpy(&r[2], v + sz, 2);
-      std::memcpy(&r[3], v + sz + sy, 2);
-      const std::uint64_t x = std::uint64_t(r[0]) | std::uint64_t(r[1]) << 16 |
-                              std::uint64_t(r[2]) << 32 | std::uint64_t(r[3]) << 48;
-      const std::uint64_t l0 = x & 0xff;
-      if (x == l0 * 0x0101010101010101ULL) return int(l0);  // one label, no weights
-      for (int c = 0; c < 8; ++c) l[c] = int((x >> (8 * c)) & 0xff);
-    } else {
-      l[0] = v[0], l[1] = v[1], l[2] = v[sy], l[3] = v[sy + 1];
-      l[4] = v[sz], l[5] = v[sz + 1], l[6] = v[sz + sy], l[7] = v[sz + sy + 1];
-      if (l[0] == l[1] && l[0] == l[2] && l[0] == l[3] && l[0] == l[4] && l[0] == l[5] &&
-          l[0] == l[6] && l[0] == l[7])
-        return l[0];
-    }
-  } else {
-    for (int c = 0; c < 8; ++c) {  // corners outside the image count as label 0
-      long idx[3];
-      bool in = true;
-      for (std::size_t i = 0; i < 3; ++i) {
-        idx[i] = i0[i] + ((c >> i) & 1);
-        in = in && idx[i] >= 0 && idx[i] < long(dm[i]);
-      }
-      l[c] = in ? int(lab[image_.index(std::size_t(idx[0]), std::size_t(idx[1]), std::size_t(idx[2]))]) : 0;
-    }
-  }
-  double w[8];
-  const double gx[2] = {1.0 - f[0], f[0]}, gy[2] = {1.0 - f[1], f[1]}, gz[2] = {1.0 - f[2], f[2]};
-  for (int c = 0; c < 8; ++c) w[c] = gx[c & 1] * gy[(c >> 1) & 1] * gz[(c >> 2) & 1];
-  return mixed_label(l, w);
-}
-
-int LabelImageOracle::trilinear_label(const Point3& p) const {
-  return lab8_.empty() ? trilinear_label_in(lab16_.data(), p) : trilinear_label_in(lab8_.data(), p);
-}
-
 int LabelImageOracle::nearest_label(const Point3& p) const {
   std::size_t idx[3];
   for (std::size_t i = 0; i < 3; ++i) {
@@ -201,63 +95,6 @@ std::size_t LabelImageOracle::intersect_all(const Point3& a, const Point3& b, In
   if (options_.interpolation == LabelInterpolation::Trilinear)
     return sampled_walk(a, b, out, capacity, true);
   return walk(a, b, out, capacity, true);
-}
-
-std::size_t LabelImageOracle::sampled_walk(const Point3& a, const Point3& b, Intersection* out,
-                                           std::size_t capacity, bool count_all) const {
-  const Point3 d = b - a;
-  const double len = norm(d);
-  if (!(len > 0)) return 0;
-  // Outside the box every label is 0: sample only the part inside (and the end b).
-  const auto span = clip_to_box(a, b, box_, 0.0, 1.0);
-  if (!span) return 0;
-  double voxels = 0;  // length of the clipped part in voxel units (largest axis)
-  for (std::size_t i = 0; i < 3; ++i)
-    voxels = std::max(voxels, std::abs(d[i]) * (span->second - span->first) / image_.spacing[i]);
-  const long steps = std::max(1L, long(std::ceil(2.0 * voxels)));
-  const double tol = accuracy() / len;  // bisection stops at this parameter width
-  std::size_t found = 0;
-  double prev_t = 0.0;
-  int prev_l = label(a);
-  auto at = [&](double t) { return t == 1.0 ? b : a + t * d; };
-  for (long s = 0; s <= steps + 1; ++s) {
-    double t;
-    if (s == 0) t = span->first;
-    else if (s <= steps) t = span->first + (span->second - span->first) * double(s) / double(steps);
-    else t = 1.0;
-    if (t <= prev_t && s > 0) continue;
-    int l = label(at(t));
-    while (l != prev_l) {
-      // label(lo) == prev_l, label(hi) != prev_l.
-      double lo = prev_t, hi = t;
-      int lhi = l;
-      for (int it = 0; it < 80 && hi - lo > tol; ++it) {
-        const double mid = 0.5 * (lo + hi);
-        if (!(mid > lo && mid < hi)) break;
-        const int lm = label(at(mid));
-        if (lm == prev_l) {
-          lo = mid;
-        } else {
-          hi = mid;
-          lhi = lm;
-        }
-      }
-      if (found < capacity) {
-        Intersection& r = out[found];
-        r.t = 0.5 * (lo + hi);
-        r.point = at(r.t);
-        r.patch = pair_patch_id(prev_l, lhi);
-        r.label_before = prev_l;
-        r.label_after = lhi;
-      }
-      ++found;
-      if (!count_all && found >= capacity) return found;
-      prev_t = hi;
-      prev_l = lhi;
-    }
-    prev_t = t;
-  }
-  return found;
 }
 
 std::size_t LabelImageOracle::walk(const Point3& a, const Point3& b, Intersection* out,
@@ -360,27 +197,6 @@ std::size_t LabelImageOracle::walk(const Point3& a, const Point3& b, Intersectio
     if (l != current) {
       if (record(t, current, l)) return found;
       current = l;
-    }
-  }
-}
-
-void LabelImageOracle::snap_to_boundary(std::vector<InitialPoint>& points) const {
-  // Each point is the centre of a voxel face: bisect between the two voxel centres across it
-  // (whose interpolated labels are their own voxels' labels) along the first axis where the
-  // labels there differ.
-  for (auto& ip : points) {
-    for (std::size_t ax = 0; ax < 3; ++ax) {
-      Point3 lo = ip.point, hi = ip.point;
-      lo[ax] -= 0.5 * image_.spacing[ax];
-      hi[ax] += 0.5 * image_.spacing[ax];
-      const int llo = label(lo);
-      if (llo == label(hi)) continue;
-      for (int it = 0; it < 80 && distance(lo, hi) > accuracy(); ++it) {
-        const Point3 mid = 0.5 * (lo + hi);
-        if (label(mid) == llo) lo = mid; else hi = mid;
-      }
-      ip.point = 0.5 * (lo + hi);
-      break;
     }
   }
 }

@@ -103,6 +103,27 @@ class LabelImageOracle final : public Oracle {
   /// Trilinear: moves face-centre points onto the interpolated boundary (see the file comment).
   void snap_to_boundary(std::vector<InitialPoint>& points) const;
   int trilinear_label(const Point3& p) const;
+  /// An interior voxel cell (between eight voxel centres) whose corners carry exactly two
+  /// labels la = l[0] and lb: there the trilinear label is lb iff the margin wb - wa > 0 (ties
+  /// to the smaller label), wa / wb the weights of la's / lb's corners.
+  struct TwoLabelCell {
+    long i0[3];
+    int l[8];
+    int la, lb;
+  };
+  /// The cell of p if it is such a cell.
+  bool two_label_cell(const Point3& p, TwoLabelCell& cell) const;
+  /// The margin wb - wa at p, computed as trilinear_label does; false if p is not in `cell`.
+  bool cell_margin(const TwoLabelCell& cell, const Point3& p, double& margin) const;
+  /// A root in [0, span] of the margin's cubic along p + s d (p in `cell`, margin g0 at p, the
+  /// other sign at s = span), to about width / 16, or nothing when the polynomial's end signs
+  /// do not bracket one.
+  std::optional<double> margin_root(const TwoLabelCell& cell, const Point3& p, const Point3& d,
+                                    double span, double g0, double width) const;
+  /// Narrows [lo, hi] (label l_lo at a + lo d, l_hi at a + hi d, d = b - a) to width tol:
+  /// regula falsi on the margin inside a two-label cell, bisection on labels elsewhere.
+  void refine_change(const Point3& a, const Point3& d, const Point3& b, int l_lo, double tol,
+                     double& lo, double& hi, int& l_hi) const;
   template <class T>
   int trilinear_label_in(const T* lab, const Point3& p) const;
   /// Label of voxel number idx (x fastest) from the compact copy.
