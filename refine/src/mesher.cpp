@@ -298,6 +298,12 @@ MeshResult Refiner::run() {
       continue;
     }
     if (!dirty_vertices_.empty()) {
+      // Most checks pass and the next vertex comes right after: its facet list, ids and records
+      // are three dependent cache misses, fetched ahead in a pipeline.
+      const std::size_t nd = dirty_vertices_.size();
+      if (nd >= 2) rc_.prefetch_vertex(dirty_vertices_[nd - 2], 2);
+      if (nd >= 3) rc_.prefetch_vertex(dirty_vertices_[nd - 3], 1);
+      if (nd >= 4) rc_.prefetch_vertex(dirty_vertices_[nd - 4], 0);
       const Index v = dirty_vertices_.back();
       dirty_vertices_.pop_back();
       dirty_flag_[v] = 0;

@@ -187,6 +187,18 @@ VertexKind RestrictedComplex::vertex_kind(Index v) const {
   return v < kind_.size() ? kind_[v] : VertexKind::Far;
 }
 
+void RestrictedComplex::prefetch_vertex(Index v, int stage) const {
+  if (v >= vertex_facets_.size()) return;
+  const std::vector<Index>& list = vertex_facets_[v];
+  if (stage == 0) {
+    __builtin_prefetch(&list);
+  } else if (stage == 1) {
+    if (!list.empty()) __builtin_prefetch(list.data());
+  } else {
+    for (Index id : list) __builtin_prefetch(&facets_[id]);
+  }
+}
+
 const std::vector<Index>& RestrictedComplex::vertex_facets(Index v) const {
   static const std::vector<Index> empty;
   return v < vertex_facets_.size() ? vertex_facets_[v] : empty;
@@ -388,12 +400,12 @@ bool RestrictedComplex::vertex_is_manifold(Index v) const {
   thread_local std::vector<std::array<Index, 2>> link;
   link.clear();
   for (Index id : list) {
-    const SurfaceFacet& f = facets_[id];
-    std::array<Index, 2> e{NONE, NONE};
-    int j = 0;
-    for (Index w : f.v)
-      if (w != v) e[j++] = w;
-    link.push_back(e);
+    // The two vertices other than v, selected in registers (writing them into a small array at
+    // a running index and reading it back as one word stalled store forwarding).
+    const std::array<Index, 3>& t = facets_[id].v;
+    const Index a = t[0] == v ? t[1] : t[0];
+    const Index b = t[2] == v ? t[1] : t[2];
+    link.push_back({a, b});
   }
   const std::size_t n = link.size();
   // The edge other than `from` that contains w, or NONE when w is not on exactly two edges.

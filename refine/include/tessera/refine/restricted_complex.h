@@ -125,6 +125,10 @@ class RestrictedComplex {
   /// True when the restricted facets around v form one topological disk (each link vertex has
   /// degree two and the link is one cycle), or v has no restricted facet.
   bool vertex_is_manifold(Index v) const;
+  /// Cache hint for a coming vertex_is_manifold(v): stage 0 fetches v's facet list, stage 1 the
+  /// list's ids, stage 2 the facet records (each stage reads what the previous one fetched, so
+  /// a caller issues them an iteration or more apart). No effect on results.
+  void prefetch_vertex(Index v, int stage) const;
   /// True when the restricted facets around v separate more than one pair of labels (v is on a
   /// curve or point where three or more subdomains meet: a multi-material junction). Its star
   /// cannot be a disk; the manifold criterion does not apply there.
