@@ -23,7 +23,9 @@
 // --surfaces a,b (default sphere,torus,tangle,genus2), --cases implicit,image,polyhedra (default
 // all; image rows need --volume), --image-sizes a,b (voxels, default 4,2), --meshes a,b (default
 // spot,rocker-arm,fandisk), --mesh-sizes a,b (fractions of the diagonal, default 0.02,0.01),
-// --data-dir DIR, --json FILE. `--optimize` anywhere hands the whole command line to
+// --data-dir DIR, --json FILE, --cell-min-dihedral D (our extra cell criterion, default 5
+// degrees: refinement removes slivers below it; 0 compares CGAL's criteria only; the times and
+// vertex counts include its cost). `--optimize` anywhere hands the whole command line to
 // bench_mesh_optimize (the optimizers' benchmark, in its own file).
 #include <CGAL/Complex_2_in_triangulation_3.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -299,6 +301,10 @@ Run cgal_polyhedron(const tessera::TriangleSurface& ts, double size, bool volume
 
 // ---- tessera ------------------------------------------------------------------------------------
 
+// Our cell dihedral bound (CellCriteria::min_dihedral_deg, not a CGAL criterion; our default
+// unless --cell-min-dihedral says otherwise, 0 = CGAL's criteria only).
+double g_min_dihedral = tessera::refine::CellCriteria{}.min_dihedral_deg;
+
 tessera::refine::MeshOptions our_options(double size, bool volume) {
   tessera::refine::MeshOptions opt;
   opt.facet.angle_deg = 30;
@@ -306,6 +312,7 @@ tessera::refine::MeshOptions our_options(double size, bool volume) {
   opt.facet.distance = size / 10;
   opt.cell.radius_edge_ratio = 2;
   opt.cell.size = size;
+  opt.cell.min_dihedral_deg = g_min_dihedral;
   opt.surface_only = !volume;
   opt.measure = false;  // measured below, outside the timed region (as for CGAL)
   return opt;
@@ -461,9 +468,11 @@ int bench_mesh(int argc, char** argv) {
     else if (a == "--mesh-sizes") mesh_sizes = numbers(next());
     else if (a == "--data-dir") data_dir = next();
     else if (a == "--json") json_path = next();
+    else if (a == "--cell-min-dihedral") g_min_dihedral = std::stod(next());
     else if (a == "--help" || a == "-h") {
       std::printf("tessera-bench mesh [--volume] [--runs N] [--sizes a,b] [--surfaces a,b] [--cases implicit,image,polyhedra]\n"
                   "                   [--image-sizes a,b] [--meshes a,b] [--mesh-sizes a,b] [--data-dir DIR] [--json FILE]\n"
+                  "                   [--cell-min-dihedral D]   (ours; default 5, 0 = CGAL's criteria only)\n"
                   "tessera-bench mesh --optimize ...   (the optimizers' benchmark)\n");
       return 0;
     } else {
@@ -487,6 +496,7 @@ int bench_mesh(int argc, char** argv) {
   j["benchmark"] = "mesh";
   j["mode"] = volume ? "volume" : "surface";
   j["runs"] = runs;
+  j["ours_cell_min_dihedral_deg"] = g_min_dihedral;
   j["cases"] = nlohmann::json::array();
   if (wants("implicit"))
     for (const std::string& name : surfaces) {

@@ -132,6 +132,7 @@ Run ours_run(const tessera::oracles::CatalogSurface& cs, double size,
   opt.facet.distance = size / 10;
   opt.cell.radius_edge_ratio = 2;
   opt.cell.size = size;
+  opt.cell.min_dihedral_deg = 0;  // CGAL's refinement criteria: the optimizers do the rest, as CGAL's
   opt.measure = false;
   const double t0 = cpu_seconds();
   const auto oracle = tessera::oracles::ImplicitOracle::from_catalog(cs.name, io);

@@ -236,6 +236,8 @@ int run(Options& o) {
   j["max_center_distance"] = s.max_center_distance;
   j["status"] = refine::to_string(r.status);
   j["encroachments"] = r.encroachments;
+  j["sliver_steps"] = r.sliver_steps;
+  j["sliver_budget_reached"] = r.sliver_budget_reached;
   j["missed_crossings"] = r.missed_crossings;
   j["triangulation_valid"] = r.triangulation_valid;
   j["complex_valid"] = r.complex_valid;
@@ -306,6 +308,8 @@ int main(int argc, char** argv) {
   app.add_option("--facet-distance", fc.distance, "upper bound on facet circumcenter to surface distance");
   app.add_option("--cell-radius-edge-ratio", cc.radius_edge_ratio, "upper bound on cell radius-edge ratio (default 2)");
   app.add_option("--cell-size", cc.size, "upper bound on cell circumradii");
+  app.add_option("--cell-min-dihedral", cc.min_dihedral_deg,
+                 "lower bound on cell dihedral angles, degrees (default 5; 0 = off, CGAL's criteria only)");
   app.add_option("--label-cell-size", o.label_sizes, "cell size S for subdomain label L (L:S, repeatable; "
                  "other labels use --cell-size)")->allow_extra_args(false);
   app.add_option("--label-cell-size-file", o.label_size_file, "per-label cell sizes: lines 'L S' (# comments)");

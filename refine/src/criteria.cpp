@@ -25,6 +25,10 @@ void validate(const CellCriteria& c) {
   require(std::isfinite(c.radius_edge_ratio) && c.radius_edge_ratio >= 0, "cell radius-edge ratio",
           c.radius_edge_ratio, "must be finite and >= 0 (>= 2 guarantees termination)");
   require(std::isfinite(c.size) && c.size >= 0, "cell size", c.size, "must be finite and >= 0");
+  require(std::isfinite(c.min_dihedral_deg) && c.min_dihedral_deg >= 0 && c.min_dihedral_deg <= 30,
+          "cell min dihedral", c.min_dihedral_deg,
+          "must be in [0, 30] degrees (no tetrahedron can be kept above ~70.5; values above ~10 "
+          "refine much more)");
 }
 
 double facet_size_at(const FacetCriteria& c, const Point3& p) { return c.size_field ? c.size_field(p) : c.size; }

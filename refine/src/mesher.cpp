@@ -85,11 +85,33 @@ class CellQueue {
   std::size_t size_ = 0;
 };
 
+/// True when some dihedral angle of the tetrahedron q is below the angle whose squared sine is
+/// s2 (or is flat). At the edge ij shared by the faces opposite k and l: sin = 6V |ij| / (|n_k|
+/// |n_l|), n the face normals (twice the areas), compared squared (no root).
+bool min_dihedral_below(const Point3 q[4], double s2) {
+  const Point3 n[4] = {cross(q[2] - q[1], q[3] - q[1]), cross(q[3] - q[0], q[2] - q[0]),
+                       cross(q[1] - q[0], q[3] - q[0]), cross(q[2] - q[0], q[1] - q[0])};
+  double a2[4];
+  for (int k = 0; k < 4; ++k) a2[k] = squared_norm(n[k]);
+  const double v6 = dot(q[1] - q[0], cross(q[2] - q[0], q[3] - q[0]));
+  const double v36 = v6 * v6;
+  static constexpr int kEdge[6][4] = {{0, 1, 2, 3}, {0, 2, 1, 3}, {0, 3, 1, 2},
+                                      {1, 2, 0, 3}, {1, 3, 0, 2}, {2, 3, 0, 1}};
+  for (const auto& e : kEdge) {
+    const double l2 = squared_distance(q[e[0]], q[e[1]]);
+    if (!(v36 * l2 >= s2 * a2[e[2]] * a2[e[3]])) return true;
+  }
+  return false;
+}
+
 class Refiner {
  public:
   Refiner(MeshComplex& mc, const MeshOptions& opt)
       : oracle_(mc.oracle()), opt_(opt), mc_(mc), dt_(mc.triangulation()), rc_(mc.complex()),
-        changes_(mc.changes()) {}
+        changes_(mc.changes()) {
+    const double s = std::sin(opt_.cell.min_dihedral_deg * M_PI / 180.0);
+    sliver_sin2_ = s * s;
+  }
 
   MeshResult run();
 
@@ -101,7 +123,9 @@ class Refiner {
   void absorb();
   // 0 = good, 1 = bad by a size/shape/distance criterion, 2 = bad: a vertex off the surface.
   int facet_badness(const SurfaceFacet& f) const;
-  bool cell_is_bad(Index c) const;
+  /// 0: good; 1: too large or radius-edge ratio too big; 2: only a sliver (min dihedral).
+  int cell_badness(Index c) const;
+  bool cell_is_bad(Index c) const { return cell_badness(c) != 0; }
   bool refine_facet(Index id);
   void refine_cell(Index c);
   bool out_of_budget();
@@ -122,7 +146,9 @@ class Refiner {
   double last_report_ = 0;
   MeshStatus status_ = MeshStatus::Done;
   std::size_t far_count_ = 0, surface_inserted_ = 0, volume_inserted_ = 0, encroachments_ = 0,
-              manifold_steps_ = 0, duplicates_ = 0;
+              manifold_steps_ = 0, duplicates_ = 0, sliver_steps_ = 0;
+  bool sliver_off_ = false;  // the dihedral bound's insertion budget is spent
+  double sliver_sin2_ = 0;   // sin^2 of CellCriteria::min_dihedral_deg
   std::size_t iterations_ = 0;
 };
 
@@ -185,20 +211,21 @@ int Refiner::facet_badness(const SurfaceFacet& f) const {
   return 0;
 }
 
-bool Refiner::cell_is_bad(Index c) const {
+int Refiner::cell_badness(Index c) const {
   const CellCriteria& cc = opt_.cell;
   const double r2 = rc_.circumradius2(c);
   const double size = cell_size_at(cc, rc_.circumcenter(c));
-  if (size > 0 && r2 > size * size) return true;
+  if (size > 0 && r2 > size * size) return 1;
+  Point3 q[4];
+  for (int k = 0; k < 4; ++k) q[k] = dt_.point(dt_.vertex(c, k));
   if (cc.radius_edge_ratio > 0) {
     double lmin = INFINITY;
-    Index v[4];
-    for (int k = 0; k < 4; ++k) v[k] = dt_.vertex(c, k);
     for (int i = 0; i < 4; ++i)
-      for (int j = i + 1; j < 4; ++j) lmin = std::min(lmin, squared_distance(dt_.point(v[i]), dt_.point(v[j])));
-    if (r2 > cc.radius_edge_ratio * cc.radius_edge_ratio * lmin) return true;
+      for (int j = i + 1; j < 4; ++j) lmin = std::min(lmin, squared_distance(q[i], q[j]));
+    if (r2 > cc.radius_edge_ratio * cc.radius_edge_ratio * lmin) return 1;
   }
-  return false;
+  if (cc.min_dihedral_deg > 0 && !sliver_off_ && min_dihedral_below(q, sliver_sin2_)) return 2;
+  return 0;
 }
 
 bool Refiner::refine_facet(Index id) {
@@ -209,6 +236,18 @@ bool Refiner::refine_facet(Index id) {
 }
 
 void Refiner::refine_cell(Index c) {
+  const int bad = cell_badness(c);
+  if (bad == 0) return;  // a sliver queued before the dihedral bound was dropped
+  if (bad == 2) {
+    // No termination guarantee for the dihedral bound: at most as many cells refined for it as
+    // insertions for everything else (and at least 1000), then it is dropped.
+    const std::size_t others = surface_inserted_ + volume_inserted_ - std::min(sliver_steps_, surface_inserted_ + volume_inserted_);
+    if (sliver_steps_ >= std::max<std::size_t>(1000, others)) {
+      sliver_off_ = true;
+      return;
+    }
+    ++sliver_steps_;
+  }
   const Point3 p = rc_.circumcenter(c);
   // Encroachment (Oudot-Rineau-Yvinec): the restricted facets whose surface Delaunay ball holds
   // p are facets of cells whose circumball holds p (a surface ball is in the union of the
@@ -355,6 +394,8 @@ MeshResult Refiner::run() {
   res.far_vertices = far_count_;
   res.encroachments = encroachments_;
   res.manifold_steps = manifold_steps_;
+  res.sliver_steps = sliver_steps_;
+  res.sliver_budget_reached = sliver_off_;
   res.missed_crossings = rc_.missed_crossings();
   res.duplicate_points = duplicates_;
   res.seconds_total = seconds_since(t0_);

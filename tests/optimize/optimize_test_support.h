@@ -37,6 +37,9 @@ inline refine::MeshOptions options(double size) {
   o.facet.distance = size / 10;
   o.cell.radius_edge_ratio = 2;
   o.cell.size = size;
+  // CGAL's criteria only: the optimizers are tested on what refinement alone leaves (slivers
+  // included), not on a mesh the dihedral bound already cleaned.
+  o.cell.min_dihedral_deg = 0;
   o.budget.max_seconds = 120;
   return o;
 }

@@ -13,6 +13,7 @@
 #include <set>
 #include <string>
 
+#include "tessera/common/error.h"
 #include "tessera/kernel/predicates.h"
 #include "tessera/oracles/implicit_oracle.h"
 #include "tessera/oracles/surface_oracle.h"
@@ -225,4 +226,68 @@ TEST_CASE("volume_mesher: axis-aligned polyhedra (non-dyadic box, L-shaped prism
     CHECK(r.volume_measure <= c.volume + 1e-12);
     CHECK(r.volume_measure >= c.volume - c.area * opt.facet.distance / 2);
   }
+}
+
+namespace {
+// Smallest dihedral angle of tetrahedron (a, b, c, d), degrees (independent of the refiner's
+// squared-sine test: angles between face normals).
+double min_dihedral_deg(const Point3& a, const Point3& b, const Point3& c, const Point3& d) {
+  const Point3 q[4] = {a, b, c, d};
+  double m = 180;
+  for (int i = 0; i < 4; ++i)
+    for (int j = i + 1; j < 4; ++j) {
+      int k = 0;
+      while (k == i || k == j) ++k;
+      int l = k + 1;
+      while (l == i || l == j) ++l;
+      const Point3 e = q[j] - q[i];
+      const Point3 n1 = cross(e, q[k] - q[i]), n2 = cross(e, q[l] - q[i]);
+      const double cs = dot(n1, n2) / std::sqrt(squared_norm(n1) * squared_norm(n2));
+      m = std::min(m, std::acos(std::clamp(cs, -1.0, 1.0)) * 180 / M_PI);
+    }
+  return m;
+}
+double mesh_min_dihedral(const TetMesh& m) {
+  double r = 180;
+  for (const auto& t : m.tets)
+    r = std::min(r, min_dihedral_deg(m.vertices[t[0]], m.vertices[t[1]], m.vertices[t[2]], m.vertices[t[3]]));
+  return r;
+}
+}  // namespace
+
+TEST_CASE("volume_mesher: the dihedral bound leaves no cell below it; 0 gives CGAL's criteria") {
+  int below_without = 0;
+  for (const char* name : {"sphere", "torus", "genus2"}) {
+    CAPTURE(std::string(name));
+    const auto oracle = oracles::ImplicitOracle::from_catalog(name);
+    refine::MeshOptions o = volume_options(0.1);
+    REQUIRE(o.cell.min_dihedral_deg == 5.0);  // the default
+    const auto with = refine::mesh_domain(oracle, o);
+    REQUIRE(with.status == refine::MeshStatus::Done);
+    CHECK(with.triangulation_valid);
+    CHECK(!with.sliver_budget_reached);
+    CHECK(with.sliver_steps > 0);
+    CHECK(mesh_min_dihedral(with.volume) >= 5.0 - 1e-9);
+    o.cell.min_dihedral_deg = 0;
+    const auto without = refine::mesh_domain(oracle, o);
+    REQUIRE(without.status == refine::MeshStatus::Done);
+    CHECK(without.sliver_steps == 0);
+    below_without += mesh_min_dihedral(without.volume) < 5.0;
+    // The bound costs few vertices (measured 1-5%), and keeps the topology.
+    CHECK(with.volume.vertices.size() < 1.15 * without.volume.vertices.size());
+    CHECK(with.surface_stats.euler_characteristic == without.surface_stats.euler_characteristic);
+  }
+  CHECK(below_without >= 2);  // refinement alone leaves slivers
+  // An unreachable bound is dropped after its insertion budget, and the run still ends.
+  const auto oracle = oracles::ImplicitOracle::from_catalog("genus2");
+  refine::MeshOptions o = volume_options(0.1);
+  o.cell.min_dihedral_deg = 30;
+  const auto r = refine::mesh_domain(oracle, o);
+  CHECK(r.status == refine::MeshStatus::Done);
+  CHECK(r.sliver_budget_reached);
+  CHECK(r.triangulation_valid);
+  o.cell.min_dihedral_deg = 31;
+  CHECK_THROWS_AS(refine::mesh_domain(oracle, o), InvalidInput);
+  o.cell.min_dihedral_deg = -1;
+  CHECK_THROWS_AS(refine::mesh_domain(oracle, o), InvalidInput);
 }

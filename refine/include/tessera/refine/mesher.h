@@ -98,6 +98,8 @@ struct MeshResult {
   std::size_t far_vertices = 0;               ///< bounding points (not in the output)
   std::size_t encroachments = 0;  ///< cell circumcenters rejected for a surface ball
   std::size_t manifold_steps = 0; ///< insertions made for the manifold criterion
+  std::size_t sliver_steps = 0;   ///< cells refined only for CellCriteria::min_dihedral_deg
+  bool sliver_budget_reached = false;  ///< the dihedral bound was dropped (see CellCriteria)
   std::size_t missed_crossings = 0;  ///< bipolar dual edges where the oracle found no crossing
   std::size_t duplicate_points = 0;  ///< refinement points that were already vertices
   double volume_measure = 0;    ///< total volume of the output cells
