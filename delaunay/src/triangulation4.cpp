@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: MIT
 /// \file
-/// Triangulation4: insertion (batch and single), degenerate starts, visibility walks and the
-/// Bowyer-Watson cavity. Cell anatomy and orientation: anatomy4.h.
+/// Triangulation4: insertion API (batch and single), vertex bookkeeping, cell slots and the
+/// degenerate starts (pending points until a 4-simplex exists). Location:
+/// triangulation4_locate.cpp; the Bowyer-Watson step: triangulation4_insert.cpp. Cell anatomy
+/// and orientation: anatomy4.h.
 
 #include <algorithm>
 #include <cmath>
@@ -9,6 +11,7 @@
 #include <utility>
 
 #include "tessera/common/error.h"
+#include "triangulation4_filters.h"
 #include "tessera/delaunay/spatial_sort.h"
 #include "tessera/delaunay/triangulation4.h"
 #include "tessera/kernel/predicates.h"
@@ -17,28 +20,9 @@ namespace tessera::delaunay {
 
 namespace {
 
+
 using kernel::orient3d;
 using kernel::orient4d;
-
-/// Floating-point orient4d (no guarantee): the determinant of [b-a; c-a; d-a; e-a] by 2x2 minors.
-/// Only steers the first, inexact walk; every decision that matters is taken exactly afterwards.
-double orient4d_inexact(const Point4& a, const Point4& b, const Point4& c, const Point4& d,
-                        const Point4& e) {
-  double r0[4], r1[4], r2[4], r3[4];
-  for (int i = 0; i < 4; ++i) {
-    r0[i] = b[i] - a[i];
-    r1[i] = c[i] - a[i];
-    r2[i] = d[i] - a[i];
-    r3[i] = e[i] - a[i];
-  }
-  const double s0 = r0[0] * r1[1] - r0[1] * r1[0], s1 = r0[0] * r1[2] - r0[2] * r1[0];
-  const double s2 = r0[0] * r1[3] - r0[3] * r1[0], s3 = r0[1] * r1[2] - r0[2] * r1[1];
-  const double s4 = r0[1] * r1[3] - r0[3] * r1[1], s5 = r0[2] * r1[3] - r0[3] * r1[2];
-  const double c5 = r2[2] * r3[3] - r2[3] * r3[2], c4 = r2[1] * r3[3] - r2[3] * r3[1];
-  const double c3 = r2[1] * r3[2] - r2[2] * r3[1], c2 = r2[0] * r3[3] - r2[3] * r3[0];
-  const double c1 = r2[0] * r3[2] - r2[2] * r3[0], c0 = r2[0] * r3[1] - r2[1] * r3[0];
-  return s0 * c5 - s1 * c4 + s2 * c3 + s3 * c2 - s4 * c1 + s5 * c0;
-}
 
 /// Exact: are the distinct points a, b and p collinear in R^4? All 2x2 minors of [b-a; p-a]
 /// vanish; each minor is an exact orient3d of the projection on two axes lifted to z = 0, with
@@ -76,12 +60,6 @@ bool extends_basis(const std::vector<Point4>& basis, const Point4& p) {
   }
 }
 
-inline std::uint64_t next_random(std::uint64_t& s) {
-  s ^= s << 13;
-  s ^= s >> 7;
-  s ^= s << 17;
-  return s;
-}
 
 }  // namespace
 
@@ -114,6 +92,13 @@ void Triangulation4::check_input(std::span<const Point4> points,
 Index Triangulation4::append_vertex(const Point4& p, double w, Index ext) {
   const Index u = Index(pts_.size());
   pts_.push_back(p);
+  for (int i = 0; i < 4; ++i) {
+    box_lo_[i] = std::min(box_lo_[i], p.c[i]);
+    box_hi_[i] = std::max(box_hi_[i], p.c[i]);
+  }
+  wbox_lo_ = std::min(wbox_lo_, w);
+  wbox_hi_ = std::max(wbox_hi_, w);
+  static_eps_ = detail::static_sphere4_eps(box_lo_, box_hi_, wbox_lo_, wbox_hi_, options_.weighted);
   if (options_.weighted) {
     wts_.push_back(w);
     vertex_stamp_.push_back(0);
@@ -151,13 +136,14 @@ std::array<Index, 5> Triangulation4::cell(Index c) const {
 }
 
 Index Triangulation4::new_cell() {
-  if (free_head_ != NONE) {
-    const Index c = free_head_;
-    free_head_ = cells_[10 * std::size_t(c) + 5];
+  if (!free_cells_.empty()) {
+    const Index c = free_cells_.back();
+    free_cells_.pop_back();
     return c;
   }
   const Index c = Index(cells_.size() / 10);
-  TESSERA_ASSERT_MSG(c < kBoundaryFlag / 5 - 1, "Triangulation4: cell index overflow");
+  // Neighbour references 5 * c + f stay below NONE.
+  TESSERA_ASSERT_MSG(c < Index(0x80000000u / 5), "Triangulation4: cell index overflow");
   if (cells_.size() == cells_.capacity()) {
     // Grow by a quarter rather than doubling: this array is most of the memory.
     const std::size_t more = cells_.size() / 40 + 64;
@@ -167,13 +153,6 @@ Index Triangulation4::new_cell() {
   cells_.resize(cells_.size() + 10, NONE);
   mark_.push_back(0);
   return c;
-}
-
-void Triangulation4::free_cell(Index c) {
-  Index* p = cell_ptr(c);
-  p[0] = NONE;
-  p[5] = free_head_;
-  free_head_ = c;
 }
 
 // ---- degenerate starts --------------------------------------------------------------------------
@@ -332,323 +311,6 @@ Index Triangulation4::insert(const Point4& p, double weight, Index hint_cell) {
     pending_.push_back(u);
   }
   return ext;
-}
-
-// ---- location -----------------------------------------------------------------------------------
-
-Index Triangulation4::start_cell(Index hint) const {
-  if (hint != NONE && std::size_t(hint) < cell_capacity() && !is_free(hint)) return hint;
-  if (last_cell_ != NONE && !is_free(last_cell_)) return last_cell_;
-  return infinite_cell_;
-}
-
-Index Triangulation4::walk_inexact(const Point4& q, Index c) const {
-  // Bounded: rounding may make a floating-point walk cycle; the exact walk finishes the job.
-  const std::size_t limit = 64 + 4 * std::size_t(std::sqrt(double(num_cells_ + 1)));
-  Index from = NONE;
-  for (std::size_t step = 0; step < limit; ++step) {
-    const Index* cv = cell_ptr(c);
-    const Point4* p[5];
-    int inf = -1;
-    for (int k = 0; k < 5; ++k) {
-      if (cv[k] == INFINITE_VERTEX4) {
-        inf = k;
-        p[k] = &q;
-      } else {
-        p[k] = &pts_[cv[k]];
-      }
-    }
-    if (inf >= 0) {
-      if (from != NONE) return c;  // entered an infinite cell: q (probably) outside the hull
-      if (orient4d_inexact(*p[0], *p[1], *p[2], *p[3], *p[4]) > 0) return c;
-      from = c;
-      c = facet_cell4(cv[5 + inf]);
-      continue;
-    }
-    const int start = int(next_random(rng_) % 5);
-    bool moved = false;
-    for (int i = 0; i < 5; ++i) {
-      const int f = (start + i) % 5;
-      const Index nb = facet_cell4(cv[5 + f]);
-      if (nb == from) continue;
-      const Point4* keep = p[f];
-      p[f] = &q;
-      const double o = orient4d_inexact(*p[0], *p[1], *p[2], *p[3], *p[4]);
-      p[f] = keep;
-      if (o < 0) {
-        from = c;
-        c = nb;
-        moved = true;
-        break;
-      }
-    }
-    if (!moved) return c;
-  }
-  return c;
-}
-
-Index Triangulation4::walk_exact(const Point4& q, Index c) const {
-  // Visibility walk with exact orient4d: it cannot loop in a Delaunay or regular triangulation
-  // (Edelsbrunner's acyclicity theorem), whatever visible facet is chosen.
-  Index from = NONE;
-  for (;;) {
-    const Index* cv = cell_ptr(c);
-    const Point4* p[5];
-    int inf = -1;
-    for (int k = 0; k < 5; ++k) {
-      if (cv[k] == INFINITE_VERTEX4) {
-        inf = k;
-        p[k] = &q;
-      } else {
-        p[k] = &pts_[cv[k]];
-      }
-    }
-    if (inf >= 0) {
-      if (from != NONE) return c;  // crossed a hull facet that q sees: q is beyond it
-      if (orient4d(*p[0], *p[1], *p[2], *p[3], *p[4]) == Sign::POSITIVE) return c;
-      from = c;
-      c = facet_cell4(cv[5 + inf]);
-      continue;
-    }
-    const int start = int(next_random(rng_) % 5);
-    bool moved = false;
-    for (int i = 0; i < 5; ++i) {
-      const int f = (start + i) % 5;
-      const Index nb = facet_cell4(cv[5 + f]);
-      if (nb == from) continue;  // q is strictly on this cell's side of the facet we crossed
-      const Point4* keep = p[f];
-      p[f] = &q;
-      const Sign o = orient4d(*p[0], *p[1], *p[2], *p[3], *p[4]);
-      p[f] = keep;
-      if (o == Sign::NEGATIVE) {
-        from = c;
-        c = nb;
-        moved = true;
-        break;
-      }
-    }
-    if (!moved) return c;
-  }
-}
-
-Index Triangulation4::locate(const Point4& p, Index hint_cell) const {
-  TESSERA_ASSERT_MSG(built_, "Triangulation4::locate: the triangulation is not 4-dimensional yet");
-  if (!is_finite(p)) throw InvalidInput("Triangulation4::locate: NaN or infinite coordinate");
-  return walk_exact(p, walk_inexact(p, start_cell(hint_cell)));
-}
-
-// ---- conflict test --------------------------------------------------------------------------------
-
-bool Triangulation4::in_conflict(Index c, Index qv) const {
-  const Index* cv = cell_ptr(c);
-  if (replaced_ != NONE)
-    for (int k = 0; k < 5; ++k)
-      if (cv[k] == replaced_) return true;  // q is replaced_'s point with a larger weight
-  const Point4& q = pts_[qv];
-  int inf = -1;
-  for (int k = 0; k < 5; ++k)
-    if (cv[k] == INFINITE_VERTEX4) inf = k;
-  if (inf < 0) {
-    if (!options_.weighted)
-      return kernel::insphere4_perturbed(pts_[cv[0]], pts_[cv[1]], pts_[cv[2]],
-                                         pts_[cv[3]], pts_[cv[4]], q) == Sign::POSITIVE;
-    auto w = [&](Index v) { return WeightedPoint4{pts_[v], wts_[v]}; };
-    return kernel::power_test4_perturbed(w(cv[0]), w(cv[1]), w(cv[2]), w(cv[3]), w(cv[4]),
-                                         w(qv)) == Sign::POSITIVE;
-  }
-  const Point4* p[5];
-  for (int k = 0; k < 5; ++k) p[k] = k == inf ? &q : &pts_[cv[k]];
-  const Sign o = orient4d(*p[0], *p[1], *p[2], *p[3], *p[4]);
-  if (o != Sign::ZERO) return o == Sign::POSITIVE;
-  const Index a = cv[(inf + 1) % 5], b = cv[(inf + 2) % 5], d = cv[(inf + 3) % 5],
-              e = cv[(inf + 4) % 5];
-  if (!options_.weighted)
-    return kernel::cohyperplanar_side_of_bounded_sphere_perturbed(
-               pts_[a], pts_[b], pts_[d], pts_[e], q) == Sign::POSITIVE;
-  auto w = [&](Index v) { return WeightedPoint4{pts_[v], wts_[v]}; };
-  return kernel::cohyperplanar_power_test_perturbed(w(a), w(b), w(d), w(e), w(qv)) ==
-         Sign::POSITIVE;
-}
-
-// ---- Bowyer-Watson ----------------------------------------------------------------------------
-
-void Triangulation4::insert_vertex(Index v, Index hint_cell) {
-  const Point4& q = pts_[v];
-  const Index c0 = walk_exact(q, walk_inexact(q, start_cell(hint_cell)));
-
-  // A point equal to an existing vertex is in the closure of the located cell, so it is one of
-  // that cell's vertices (a vertex lies in no other cell's closure).
-  replaced_ = NONE;
-  const Index* cv0 = cell_ptr(c0);
-  for (int k = 0; k < 5; ++k) {
-    const Index u = cv0[k];
-    if (u == INFINITE_VERTEX4 || !(pts_[u] == q)) continue;
-    if (!options_.weighted || wts_[v] == wts_[u]) {
-      status_[v] = std::uint8_t(VertexStatus4::Duplicate);
-      vertex_cell_[v] = u;
-      ++num_duplicates_;
-      return;
-    }
-    if (wts_[v] < wts_[u]) {
-      status_[v] = std::uint8_t(VertexStatus4::Hidden);
-      ++num_hidden_;
-      return;
-    }
-    replaced_ = u;  // heavier point at the same place: u becomes hidden below
-  }
-
-  if (!in_conflict(c0, v)) {
-    TESSERA_ASSERT_MSG(options_.weighted,
-                       "Triangulation4: the cell containing an unweighted point is not in conflict");
-    status_[v] = std::uint8_t(VertexStatus4::Hidden);
-    ++num_hidden_;
-    return;
-  }
-
-  // Grow the conflict region by adjacency; record its boundary facets.
-  stack_.clear();
-  conflict_.clear();
-  outside_.clear();
-  boundary_.clear();
-  mark_[c0] = 1;
-  stack_.push_back(c0);
-  conflict_.push_back(c0);
-  while (!stack_.empty()) {
-    const Index c = stack_.back();
-    stack_.pop_back();
-    const Index* cv = cell_ptr(c);
-    // The five neighbours are scattered in memory: start all their loads at once.
-    for (int f = 0; f < 5; ++f) {
-      const Index nb = facet_cell4(cv[5 + f]);
-      __builtin_prefetch(cell_ptr(nb));
-      __builtin_prefetch(cell_ptr(nb) + 9);
-      __builtin_prefetch(&mark_[nb]);
-    }
-    for (int f = 0; f < 5; ++f) {
-      const Index ref = cv[5 + f];
-      const Index nb = facet_cell4(ref);
-      const std::uint8_t m = mark_[nb];
-      if (m == 1) continue;
-      if (m == 0) {
-        if (in_conflict(nb, v)) {
-          mark_[nb] = 1;
-          stack_.push_back(nb);
-          conflict_.push_back(nb);
-          continue;
-        }
-        mark_[nb] = 2;
-        outside_.push_back(nb);
-      }
-      boundary_.push_back(BoundaryFacet{c, f, ref, NONE});
-    }
-  }
-  for (const Index c : outside_) mark_[c] = 0;
-
-  if (options_.weighted) {
-    removed_vertices_.clear();
-    for (const Index c : conflict_) {
-      const Index* cv = cell_ptr(c);
-      removed_vertices_.insert(removed_vertices_.end(), cv, cv + 5);
-    }
-  }
-
-  // Star the cavity from v. New cells take fresh slots (the conflict cells stay intact until the
-  // new cells are glued), one per boundary facet, with v in place of the facet's opposite vertex:
-  // same orientation as the conflict cell they come from, hence positive (anatomy4.h).
-  Index last = NONE;
-  for (BoundaryFacet& b : boundary_) {
-    const Index nc = new_cell();
-    b.cell = nc;
-    Index* p = cell_ptr(nc);
-    const Index* cv = cell_ptr(b.inner);
-    for (int k = 0; k < 5; ++k) {
-      p[k] = cv[k];
-      p[5 + k] = NONE;
-    }
-    p[b.f] = v;
-    p[5 + b.f] = b.outer;
-    cells_[10 * std::size_t(facet_cell4(b.outer)) + 5 + facet_index4(b.outer)] =
-        encode_facet4(nc, b.f);
-    bool inf = false;
-    for (int k = 0; k < 5; ++k) {
-      if (p[k] == INFINITE_VERTEX4) {
-        inf = true;
-        infinite_cell_ = nc;
-      } else {
-        vertex_cell_[p[k]] = nc;
-      }
-    }
-    if (inf) ++num_infinite_cells_;
-    last = nc;
-  }
-  // Each conflict cell's slot of a boundary facet now names its BoundaryFacet record.
-  for (std::size_t i = 0; i < boundary_.size(); ++i)
-    cells_[10 * std::size_t(boundary_[i].inner) + 5 + boundary_[i].f] = kBoundaryFlag | Index(i);
-
-  // Glue the new cells among themselves. The facet of new cell N (from boundary facet (c, f))
-  // opposite its vertex j contains v and the ridge triangle T = c minus {v_f, v_j}. Turning
-  // around T through the conflict region, from c across its facet opposite v_j, ends at the other
-  // boundary facet that contains T; the new cell built on it is N's neighbour. The cells around a
-  // triangle of a triangulated 4-manifold form a cycle, so this walk is one-dimensional and short,
-  // and it only touches conflict cells, which are still in cache.
-  for (const BoundaryFacet& b : boundary_) {
-    Index* p = cell_ptr(b.cell);
-    for (int j = 0; j < 5; ++j) {
-      if (j == b.f || p[5 + j] != NONE) continue;
-      Index c = b.inner;
-      int a = b.f, e = j;  // a: side we entered through, e: side we leave through
-      for (;;) {
-        const Index* cv = cell_ptr(c);
-        const Index ref = cv[5 + e];
-        if (ref & kBoundaryFlag) {
-          // The new cell on (c, e) has v at e; its facet through v and T is opposite a.
-          const Index other = boundary_[ref & ~kBoundaryFlag].cell;
-          p[5 + j] = encode_facet4(other, a);
-          cells_[10 * std::size_t(other) + 5 + a] = encode_facet4(b.cell, j);
-          break;
-        }
-        const Index keep = cv[a];  // on T's far side in the next cell: the next exit
-        c = facet_cell4(ref);
-        a = facet_index4(ref);
-        const Index* nv = cell_ptr(c);
-        e = (nv[1] == keep) + 2 * (nv[2] == keep) + 3 * (nv[3] == keep) + 4 * (nv[4] == keep);
-      }
-    }
-  }
-
-  for (const Index c : conflict_) {
-    mark_[c] = 0;
-    if (is_infinite(c)) --num_infinite_cells_;
-    free_cell(c);
-  }
-  num_cells_ += boundary_.size();
-  num_cells_ -= conflict_.size();
-  last_cell_ = last;
-  status_[v] = std::uint8_t(VertexStatus4::Live);
-  ++num_live_;
-
-  if (options_.weighted) {
-    // Vertices of the conflict region that no new cell uses are now hidden (regular
-    // triangulations only: in the lifted picture the new point's lower-hull facets swallow them).
-    if (++vstamp_ == 0) {
-      std::fill(vertex_stamp_.begin(), vertex_stamp_.end(), 0);
-      vstamp_ = 1;
-    }
-    for (const BoundaryFacet& b : boundary_) {
-      const Index* p = cell_ptr(b.cell);
-      for (int k = 0; k < 5; ++k)
-        if (p[k] != INFINITE_VERTEX4) vertex_stamp_[p[k]] = vstamp_;
-    }
-    for (const Index u : removed_vertices_) {
-      if (u == INFINITE_VERTEX4 || vertex_stamp_[u] == vstamp_) continue;
-      if (status_[u] != std::uint8_t(VertexStatus4::Live)) continue;
-      status_[u] = std::uint8_t(VertexStatus4::Hidden);
-      vertex_cell_[u] = NONE;
-      --num_live_;
-      ++num_hidden_;
-    }
-  }
-  replaced_ = NONE;
 }
 
 }  // namespace tessera::delaunay

@@ -63,7 +63,7 @@ Validation4 Triangulation4::validate() const {
   // Free list.
   std::size_t nfree = 0, listed = 0;
   for (std::size_t c = 0; c < ncap; ++c) nfree += is_free(Index(c));
-  for (Index c = free_head_; c != NONE && listed <= nfree; c = cells_[10 * std::size_t(c) + 5]) {
+  for (const Index c : free_cells_) {
     if (c >= ncap || !is_free(c)) {
       fail("free list holds a live or out-of-range cell");
       break;

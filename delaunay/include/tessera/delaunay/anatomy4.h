@@ -25,7 +25,7 @@
 ///   that we cross (the mirror facet): n_{f'}(c') == 5 * c + f always holds;
 /// - one infinite vertex, INFINITE_VERTEX4, closes the triangulation: every hull facet has an
 ///   infinite cell behind it; a cell is infinite when one of its five vertices is infinite;
-/// - a free cell has v0 == NONE; free cells are chained through n0 (a free list), nothing is
+/// - a free cell has v0 == NONE; free cell slots are kept on a stack (the free list), nothing is
 ///   erased mid-array.
 ///
 /// Orientation (sign conventions of kernel/predicates.h):

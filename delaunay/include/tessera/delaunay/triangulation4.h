@@ -24,6 +24,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <string>
 #include <vector>
@@ -206,6 +207,7 @@ class Triangulation4 {
   Validation4 validate() const;
 
  private:
+  static constexpr double kInf = std::numeric_limits<double>::infinity();
   // Internally vertices are numbered in insertion order (batches in BRIO + Hilbert order), so
   // that the points of nearby cells are close in memory; cells store these internal numbers.
   // int_of_ / ext_of_ translate between them and the public vertex ids.
@@ -222,11 +224,21 @@ class Triangulation4 {
   void insert_pending();
   /// Inserts live-candidate vertex v (already appended) into the built triangulation.
   void insert_vertex(Index v, Index hint_cell);
+  /// Bowyer-Watson conflict region of v grown from conflict cell c0 (triangulation4_insert.cpp):
+  /// fills conflict_ and boundary_.
+  void find_conflicts(Index c0, Index v);
+  /// Replaces the conflict region by the star of v on its boundary (triangulation4_insert.cpp).
+  void star_conflicts(Index v);
+  /// Links the new cells of star_conflicts() to one another (triangulation4_glue.cpp).
+  void glue_new_cells();
+  /// The three matchings behind glue_new_cells() (nl = number of boundary vertices).
+  void glue_by_cube(Index nl);
+  void glue_by_buckets(Index nl);
+  void glue_by_walks();
   Index walk_inexact(const Point4& q, Index start) const;
   Index walk_exact(const Point4& q, Index start) const;
   bool in_conflict(Index c, Index q) const;
   Index new_cell();
-  void free_cell(Index c);
   Index start_cell(Index hint) const;
 
   Triangulation4Options options_;
@@ -239,7 +251,7 @@ class Triangulation4 {
   std::vector<Index> int_of_;           // per public vertex id: internal number
   std::vector<Index> cells_;            // 10 per cell (anatomy4.h)
   std::vector<std::uint8_t> mark_;      // per cell scratch: 0 unknown, 1 conflict, 2 tested outside
-  Index free_head_ = NONE;
+  std::vector<Index> free_cells_;       // free cell slots (a stack)
   Index infinite_cell_ = NONE;
   Index last_cell_ = NONE;
   Index replaced_ = NONE;             // during one insertion: same point, lighter weight
@@ -249,20 +261,31 @@ class Triangulation4 {
   std::size_t num_live_ = 0, num_hidden_ = 0, num_duplicates_ = 0, num_cells_ = 0,
               num_infinite_cells_ = 0;
   mutable std::uint64_t rng_ = 0x9E3779B97F4A7C15ull;
+  // Box of all points (and weights) appended, and the static error bound of the conflict tests
+  // for points in it (triangulation4_filters.h); +infinity: no static stage.
+  double box_lo_[4] = {kInf, kInf, kInf, kInf}, box_hi_[4] = {-kInf, -kInf, -kInf, -kInf};
+  double wbox_lo_ = kInf, wbox_hi_ = -kInf;
+  double static_eps_ = kInf;
 
   // Scratch of one insertion (kept to reuse capacity).
-  struct BoundaryFacet {
-    Index inner;  // conflict cell
-    int f;        // its facet on the cavity boundary (v takes the place of vertex f)
-    Index outer;  // neighbour reference of the outer side (5 * cell + facet)
-    Index cell;   // the new cell built on it
+  std::vector<Index> conflict_;  // conflict cells, in the order found (also the search queue)
+  std::vector<Index> boundary_;  // boundary facets 5 * conflict cell + facet, outside behind
+  std::vector<Index> created_;   // new cell of boundary_[i]
+  std::size_t num_conflict_ = 0, num_boundary_ = 0;  // used lengths of conflict_, boundary_
+  std::vector<Index> removed_vertices_;
+  /// One oriented ridge triangle of the cavity boundary (triangulation4_glue.cpp).
+  struct GlueOp {
+    Index slot;            // index in cells_ of the neighbour slot of a new cell's facet
+    std::uint16_t key;     // matrix entry of this orientation
+    std::uint16_t mirror;  // matrix entry of the opposite orientation (the neighbour's key)
   };
-  /// Marks, during one insertion, a conflict cell's neighbour slot that is a boundary facet
-  /// (the rest of the slot is the index of its BoundaryFacet record). Neighbour references stay
-  /// below it: the number of cells is limited to 2^31 / 5.
-  static constexpr Index kBoundaryFlag = 0x80000000u;
-  std::vector<Index> stack_, conflict_, outside_, removed_vertices_;
-  std::vector<BoundaryFacet> boundary_;
+  std::vector<Index> vertex_tag_;     // per vertex (+1 for infinity): scratch of the gluing
+  std::vector<Index> glue_scratch_;   // occurrences and local ids of the boundary vertices
+  std::vector<GlueOp> glue_ops_;      // triangles, then bucketed by smallest local id
+  std::vector<Index> glue_bucket_;    // per triangle: bucket, or own slot and mirror entry
+  std::vector<Index> glue_count_;     // bucket bounds
+  std::vector<Index> glue_matrix_;    // nl x nl matrix (nl = boundary vertices)
+  std::vector<std::uint16_t> glue_cube_;  // table of all oriented triangles: triangle numbers
   std::vector<std::uint32_t> vertex_stamp_;  // weighted: which vertices survive an insertion
   std::uint32_t vstamp_ = 0;
 };

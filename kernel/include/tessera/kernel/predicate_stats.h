@@ -84,12 +84,12 @@ TESSERA_TLS_MODEL extern thread_local constinit ThreadPredicateCounters* tl_pred
 /// Allocates (or recycles) and registers this thread's block; called once per thread.
 [[gnu::cold, gnu::noinline]] ThreadPredicateCounters* register_predicate_thread();
 
-/// Adds one to counter `k` of `id` for the calling thread (no lock-prefixed instruction).
-[[gnu::always_inline]] inline void count(PredicateId id, CounterKind k) {
+/// Adds n to counter `k` of `id` for the calling thread (no lock-prefixed instruction).
+[[gnu::always_inline]] inline void count(PredicateId id, CounterKind k, std::uint64_t n = 1) {
   ThreadPredicateCounters* b = tl_predicate_counters;
   if (b == nullptr) [[unlikely]] b = register_predicate_thread();
   std::atomic<std::uint64_t>& c = b->v[std::size_t(id)][std::size_t(k)];
-  c.store(c.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
+  c.store(c.load(std::memory_order_relaxed) + n, std::memory_order_relaxed);
 }
 
 }  // namespace detail

@@ -1,0 +1,269 @@
+// SPDX-License-Identifier: MIT
+/// \file
+/// Triangulation4: one Bowyer-Watson insertion (Bowyer 1981, Watson 1981). Locate the point, grow
+/// the conflict region by adjacency with the exact perturbed in-sphere / power test, replace it
+/// by the star of the new vertex on the region's boundary (the new cells are linked to one
+/// another in triangulation4_glue.cpp), and, when weighted, hide the vertices that vanished.
+/// Cell anatomy, orientation and the conflict rule: anatomy4.h.
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdint>
+
+#include "tessera/common/error.h"
+#include "tessera/delaunay/triangulation4.h"
+#include "tessera/kernel/predicate_stats.h"
+#include "tessera/kernel/predicates.h"
+#include "triangulation4_filters.h"
+
+namespace tessera::delaunay {
+
+namespace {
+
+/// The neighbours of queue entries up to this far ahead of the current one are prefetched: a
+/// just-queued cell's own neighbour links may still be in flight, reading them at once stalls.
+constexpr std::size_t kLinkLead = 4;
+
+/// Adds the conflict tests decided by the static stage to the kernel's call counters (one
+/// thread-local update per insertion instead of one per call).
+void count_static_calls(std::uint64_t n, bool weighted) {
+  kernel::detail::count(weighted ? kernel::PredicateId::power_test4 : kernel::PredicateId::insphere4,
+                        kernel::detail::CounterKind::calls, n);
+}
+}  // namespace
+
+void Triangulation4::insert_vertex(Index v, Index hint_cell) {
+  const Point4& q = pts_[v];
+  const Index c0 = walk_exact(q, walk_inexact(q, start_cell(hint_cell)));
+
+  // A point equal to an existing vertex is in the closure of the located cell, so it is one of
+  // that cell's vertices (a vertex lies in no other cell's closure).
+  replaced_ = NONE;
+  const Index* cv0 = cell_ptr(c0);
+  for (int k = 0; k < 5; ++k) {
+    const Index u = cv0[k];
+    if (u == INFINITE_VERTEX4 || !(pts_[u] == q)) continue;
+    if (!options_.weighted || wts_[v] == wts_[u]) {
+      status_[v] = std::uint8_t(VertexStatus4::Duplicate);
+      vertex_cell_[v] = u;
+      ++num_duplicates_;
+      return;
+    }
+    if (wts_[v] < wts_[u]) {
+      status_[v] = std::uint8_t(VertexStatus4::Hidden);
+      ++num_hidden_;
+      return;
+    }
+    replaced_ = u;  // heavier point at the same place: u becomes hidden below
+  }
+
+  if (!in_conflict(c0, v)) {
+    TESSERA_ASSERT_MSG(options_.weighted,
+                       "Triangulation4: the cell containing an unweighted point is not in conflict");
+    status_[v] = std::uint8_t(VertexStatus4::Hidden);
+    ++num_hidden_;
+    return;
+  }
+
+  find_conflicts(c0, v);
+
+  if (options_.weighted) {
+    removed_vertices_.clear();
+    for (std::size_t i = 0; i < num_conflict_; ++i) {
+      const Index* cv = cell_ptr(conflict_[i]);
+      removed_vertices_.insert(removed_vertices_.end(), cv, cv + 5);
+    }
+  }
+
+  star_conflicts(v);
+  glue_new_cells();
+
+  std::uint8_t* const mk = mark_.data();
+  Index* const cells = cells_.data();
+  std::size_t ninf = 0;
+  for (std::size_t i = 0; i < num_conflict_; ++i) {
+    const Index c = conflict_[i];
+    mk[c] = 0;
+    Index* p = cells + 10 * std::size_t(c);
+    ninf += (p[0] == INFINITE_VERTEX4) | (p[1] == INFINITE_VERTEX4) | (p[2] == INFINITE_VERTEX4) |
+            (p[3] == INFINITE_VERTEX4) | (p[4] == INFINITE_VERTEX4);
+    p[0] = NONE;  // freed; the free list is appended below in one go
+  }
+  num_infinite_cells_ -= ninf;
+  free_cells_.insert(free_cells_.end(), conflict_.begin(),
+                     conflict_.begin() + std::ptrdiff_t(num_conflict_));
+  num_cells_ += num_boundary_;
+  num_cells_ -= num_conflict_;
+  last_cell_ = created_[num_boundary_ - 1];
+  status_[v] = std::uint8_t(VertexStatus4::Live);
+  ++num_live_;
+
+  if (options_.weighted) {
+    // Vertices of the conflict region that no new cell uses are now hidden (regular
+    // triangulations only: in the lifted picture the new point's lower-hull facets swallow them).
+    if (++vstamp_ == 0) {
+      std::fill(vertex_stamp_.begin(), vertex_stamp_.end(), 0);
+      vstamp_ = 1;
+    }
+    for (std::size_t i = 0; i < num_boundary_; ++i) {
+      const Index* p = cell_ptr(created_[i]);
+      for (int k = 0; k < 5; ++k)
+        if (p[k] != INFINITE_VERTEX4) vertex_stamp_[p[k]] = vstamp_;
+    }
+    for (const Index u : removed_vertices_) {
+      if (u == INFINITE_VERTEX4 || vertex_stamp_[u] == vstamp_) continue;
+      if (status_[u] != std::uint8_t(VertexStatus4::Live)) continue;
+      status_[u] = std::uint8_t(VertexStatus4::Hidden);
+      vertex_cell_[u] = NONE;
+      --num_live_;
+      ++num_hidden_;
+    }
+  }
+  replaced_ = NONE;
+}
+
+void Triangulation4::find_conflicts(Index c0, Index v) {
+  // conflict_ doubles as the work queue (breadth first: cells are appended as they are found).
+  // Both arrays are raw buffers here, kept with room for the five facets of the next cell: a
+  // tested neighbour is written to both and at most one count advances, so the unpredictable
+  // in/out answer costs no branch of its own. The loop waits on the neighbours' vertex and mark
+  // slots (and their points): the neighbours of the cells queued next are requested a few
+  // entries ahead of their turn.
+  auto room = [](std::vector<Index>& a, std::size_t need) {
+    if (a.size() < need) a.resize(std::max<std::size_t>(2 * a.size(), need + 64));
+  };
+  room(conflict_, 6);
+  room(boundary_, 6);
+  const Index* const cells = cells_.data();
+  std::uint8_t* const mk = mark_.data();
+  const Point4* const pts = pts_.data();
+  const Point4 q = pts_[v];
+  const bool plain = !options_.weighted;
+  const bool power = options_.weighted && replaced_ == NONE;
+  const double* const wts = wts_.data();
+  const WeightedPoint4 qw{q, options_.weighted ? wts_[v] : 0.0};
+  const double seps = static_eps_;
+  std::uint64_t fast = 0;  // calls decided by the static stage (counted for the kernel's stats)
+  conflict_[0] = c0;
+  mk[c0] = 1;
+  std::size_t nq = 1, nbf = 0, pf = 0;
+  for (std::size_t i = 0; i < nq; ++i) {
+    room(conflict_, nq + 6);
+    room(boundary_, nbf + 11);
+    Index* const cq = conflict_.data();
+    Index* const bq = boundary_.data();
+    for (; pf < nq && pf <= i + kLinkLead; ++pf) {
+      const Index* pv = cells + 10 * std::size_t(cq[pf]);
+      for (int f = 0; f < 5; ++f) {
+        const std::size_t n = facet_cell4(pv[5 + f]);
+        __builtin_prefetch(cells + 10 * n);
+        __builtin_prefetch(cells + 10 * n + 9);
+        __builtin_prefetch(mk + n);
+      }
+    }
+    const Index c = cq[i];
+    const Index* cv = cells + 10 * std::size_t(c);
+    // Phase A (no branch): the untested neighbours are gathered, the facets towards cells
+    // already tested outside are boundary facets. Phase B tests the gathered ones. (The five
+    // neighbours of a cell are distinct cells.)
+    Index todo[5];
+    int todo_f[5];
+    int nt = 0;
+    for (int f = 0; f < 5; ++f) {
+      const Index n = facet_cell4(cv[5 + f]);
+      const std::uint8_t m = mk[n];
+      todo[nt] = n;
+      todo_f[nt] = f;
+      nt += int(m == 0);
+      bq[nbf] = encode_facet4(c, f);
+      nbf += std::size_t(m == 2);
+    }
+    for (int t = 0; t < nt; ++t) {
+      const Index n = todo[t];
+      bool conflict;
+      {
+        const Index* nv = cells + 10 * std::size_t(n);
+        // Finite vertex ids are below 2^31 (the in-line tests' fast path; INFINITE_VERTEX4 and
+        // any larger id take in_conflict(), which handles every case).
+        const bool small_ids = ((nv[0] | nv[1] | nv[2] | nv[3] | nv[4]) >> 31) == 0;
+        if (plain && small_ids) [[likely]] {
+          // Static stage first (triangulation4_filters.h), in_conflict() (the kernel's
+          // predicate, out of line) otherwise.
+          const double det = kernel::filter::insphere4_value(pts[nv[0]], pts[nv[1]], pts[nv[2]],
+                                                             pts[nv[3]], pts[nv[4]], q).det;
+          if (std::fabs(det) > seps) [[likely]] {
+            ++fast;
+            conflict = det > 0;
+          } else {
+            conflict = in_conflict(n, v);
+          }
+        } else if (power && small_ids) {
+          auto w = [&](Index u) { return WeightedPoint4{pts[u], wts[u]}; };
+          const double det = kernel::filter::power_test4_value(w(nv[0]), w(nv[1]), w(nv[2]),
+                                                               w(nv[3]), w(nv[4]), qw).det;
+          if (std::fabs(det) > seps) [[likely]] {
+            ++fast;
+            conflict = det > 0;
+          } else {
+            conflict = in_conflict(n, v);
+          }
+        } else {
+          conflict = in_conflict(n, v);
+        }
+      }
+      mk[n] = conflict ? 1 : 2;
+      cq[nq] = n;
+      bq[nbf] = encode_facet4(c, todo_f[t]);
+      nq += std::size_t(conflict);
+      nbf += std::size_t(!conflict);
+    }
+  }
+  num_conflict_ = nq;
+  num_boundary_ = nbf;
+  count_static_calls(fast, options_.weighted);
+}
+
+void Triangulation4::star_conflicts(Index v) {
+  // New cells take fresh slots (the conflict cells stay intact until the new cells are glued),
+  // one per boundary facet, with v in place of the facet's opposite vertex: same orientation as
+  // the conflict cell they come from, hence positive (anatomy4.h). The free list holds mostly
+  // the previous insertion's conflict cells, still in cache.
+  const std::size_t nb = num_boundary_;
+  if (created_.size() < nb) created_.resize(2 * nb);
+  {
+    // Popped from the top of the free list in one go (same order as one pop per cell), then
+    // the array grows for the rest.
+    const std::size_t take = std::min(nb, free_cells_.size());
+    std::reverse_copy(free_cells_.end() - std::ptrdiff_t(take), free_cells_.end(),
+                      created_.begin());
+    free_cells_.resize(free_cells_.size() - take);
+    for (std::size_t i = take; i < nb; ++i) created_[i] = new_cell();
+  }
+  Index* const cells = cells_.data();  // after new_cell(), which may grow the array
+  std::uint8_t* const mk = mark_.data();
+  const Index* const bq = boundary_.data();
+  std::size_t ninf = 0;
+  for (std::size_t i = 0; i < nb; ++i) {
+    const Index nc = created_[i];
+    const Index c = facet_cell4(bq[i]);
+    const int f = facet_index4(bq[i]);
+    Index* p = cells + 10 * std::size_t(nc);
+    const Index* cv = cells + 10 * std::size_t(c);
+    for (int k = 0; k < 5; ++k) p[k] = cv[k];
+    p[f] = v;
+    const Index outer = cv[5 + f];
+    p[5 + f] = outer;
+    cells[10 * std::size_t(facet_cell4(outer)) + 5 + facet_index4(outer)] = encode_facet4(nc, f);
+    mk[facet_cell4(outer)] = 0;  // every cell tested outside is behind some boundary facet
+    const bool inf = (p[0] == INFINITE_VERTEX4) | (p[1] == INFINITE_VERTEX4) |
+                     (p[2] == INFINITE_VERTEX4) | (p[3] == INFINITE_VERTEX4) |
+                     (p[4] == INFINITE_VERTEX4);
+    ninf += inf;
+  }
+  // The boundary vertices' incident cells are set by glue_new_cells() (once per vertex).
+  vertex_cell_[v] = created_[0];
+  num_infinite_cells_ += ninf;
+}
+
+}  // namespace tessera::delaunay
