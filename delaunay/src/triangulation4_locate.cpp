@@ -46,6 +46,21 @@ inline std::uint64_t next_random(std::uint64_t& s) {
   return s;
 }
 
+/// p[k]: the point of vertex cv[k], q in place of the infinite vertex; returns the infinite
+/// vertex's position in the cell, or -1.
+int cell_points(const Index* cv, const std::vector<Point4>& pts, const Point4& q, const Point4* p[5]) {
+  int inf = -1;
+  for (int k = 0; k < 5; ++k) {
+    if (cv[k] == INFINITE_VERTEX4) {
+      inf = k;
+      p[k] = &q;
+    } else {
+      p[k] = &pts[cv[k]];
+    }
+  }
+  return inf;
+}
+
 }  // namespace
 
 // ---- location -----------------------------------------------------------------------------------
@@ -63,15 +78,7 @@ Index Triangulation4::walk_inexact(const Point4& q, Index c) const {
   for (std::size_t step = 0; step < limit; ++step) {
     const Index* cv = cell_ptr(c);
     const Point4* p[5];
-    int inf = -1;
-    for (int k = 0; k < 5; ++k) {
-      if (cv[k] == INFINITE_VERTEX4) {
-        inf = k;
-        p[k] = &q;
-      } else {
-        p[k] = &pts_[cv[k]];
-      }
-    }
+    const int inf = cell_points(cv, pts_, q, p);
     if (inf >= 0) {
       if (from != NONE) return c;  // entered an infinite cell: q (probably) outside the hull
       if (orient4d_inexact(*p[0], *p[1], *p[2], *p[3], *p[4]) > 0) return c;
@@ -108,15 +115,7 @@ Index Triangulation4::walk_exact(const Point4& q, Index c) const {
   for (;;) {
     const Index* cv = cell_ptr(c);
     const Point4* p[5];
-    int inf = -1;
-    for (int k = 0; k < 5; ++k) {
-      if (cv[k] == INFINITE_VERTEX4) {
-        inf = k;
-        p[k] = &q;
-      } else {
-        p[k] = &pts_[cv[k]];
-      }
-    }
+    const int inf = cell_points(cv, pts_, q, p);
     if (inf >= 0) {
       if (from != NONE) return c;  // crossed a hull facet that q sees: q is beyond it
       if (orient4d(*p[0], *p[1], *p[2], *p[3], *p[4]) == Sign::POSITIVE) return c;
@@ -159,9 +158,8 @@ bool Triangulation4::in_conflict(Index c, Index qv) const {
     for (int k = 0; k < 5; ++k)
       if (cv[k] == replaced_) return true;  // q is replaced_'s point with a larger weight
   const Point4& q = pts_[qv];
-  int inf = -1;
-  for (int k = 0; k < 5; ++k)
-    if (cv[k] == INFINITE_VERTEX4) inf = k;
+  const Point4* p[5];
+  const int inf = cell_points(cv, pts_, q, p);
   if (inf < 0) {
     if (!options_.weighted)
       return kernel::insphere4_perturbed(pts_[cv[0]], pts_[cv[1]], pts_[cv[2]],
@@ -170,8 +168,6 @@ bool Triangulation4::in_conflict(Index c, Index qv) const {
     return kernel::power_test4_perturbed(w(cv[0]), w(cv[1]), w(cv[2]), w(cv[3]), w(cv[4]),
                                          w(qv)) == Sign::POSITIVE;
   }
-  const Point4* p[5];
-  for (int k = 0; k < 5; ++k) p[k] = k == inf ? &q : &pts_[cv[k]];
   const Sign o = orient4d(*p[0], *p[1], *p[2], *p[3], *p[4]);
   if (o != Sign::ZERO) return o == Sign::POSITIVE;
   const Index a = cv[(inf + 1) % 5], b = cv[(inf + 2) % 5], d = cv[(inf + 3) % 5],

@@ -241,7 +241,8 @@ void Refiner::refine_cell(Index c) {
   if (bad == 2) {
     // No termination guarantee for the dihedral bound: at most as many cells refined for it as
     // insertions for everything else (and at least 1000), then it is dropped.
-    const std::size_t others = surface_inserted_ + volume_inserted_ - std::min(sliver_steps_, surface_inserted_ + volume_inserted_);
+    const std::size_t inserted = surface_inserted_ + volume_inserted_;
+    const std::size_t others = inserted - std::min(sliver_steps_, inserted);
     if (sliver_steps_ >= std::max<std::size_t>(1000, others)) {
       sliver_off_ = true;
       return;
