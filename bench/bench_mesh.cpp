@@ -9,10 +9,11 @@
 // label 1 holding two disjoint balls of labels 2 and 3, spacing 1), CGAL
 // Labeled_mesh_domain_3::create_labeled_image_mesh_domain on a CGAL::Image_3 built from the same
 // voxels in memory vs LabelImageOracle, criteria as above with s in voxels (--image-sizes).
-// CGAL's labeled-image function interpolates labels trilinearly; rows "image100" use our default
-// nearest-voxel function (the staircase of voxel faces: with a facet distance below the voxel
-// size the steps get refined), rows "image100-tri" our LabelInterpolation::Trilinear, the same
-// function as CGAL's.
+// CGAL's labeled-image function interpolates labels trilinearly; rows "image100-tri" use our
+// LabelInterpolation::Trilinear (the default), the same function as CGAL's: the comparison of
+// like with like. Rows "image100" use our nearest-voxel function (a different domain: the
+// staircase of voxel faces, whose steps get refined when the facet distance is below the voxel
+// size), kept to measure that label function.
 // Polyhedral rows: the shared triangle surfaces (../shared/data/meshes next to the source tree,
 // or --data-dir), CGAL Polyhedral_mesh_domain_3 over a Surface_mesh + make_mesh_3 vs
 // SurfaceOracle + mesh_domain, s = --mesh-sizes times the bounding-box diagonal. Without
@@ -322,7 +323,8 @@ Run ours_image(const tessera::LabelImage& li, double size, bool trilinear) {
   Run r;
   const double t0 = cpu_seconds();
   tessera::oracles::LabelImageOptions lo;
-  if (trilinear) lo.interpolation = tessera::oracles::LabelInterpolation::Trilinear;
+  lo.interpolation = trilinear ? tessera::oracles::LabelInterpolation::Trilinear
+                               : tessera::oracles::LabelInterpolation::Nearest;
   const tessera::oracles::LabelImageOracle oracle(li, lo);  // copies the voxels, as CGAL does
   r.setup_seconds = cpu_seconds() - t0;
   const auto res = tessera::refine::mesh_domain(oracle, our_options(size, true));
@@ -507,7 +509,7 @@ int bench_mesh(int argc, char** argv) {
     }
   if (wants("image") && volume) {
     const tessera::LabelImage image = three_label_image(100);
-    // "image100": our nearest-voxel label function; "image100-tri": trilinear, as CGAL's.
+    // "image100": our nearest-voxel label function; "image100-tri": trilinear (default), as CGAL's.
     for (double size : image_sizes)
       for (bool tri : {false, true})
         row("image", tri ? "image100-tri" : "image100", size, runs, [&] { return ours_image(image, size, tri); },

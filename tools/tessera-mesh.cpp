@@ -42,7 +42,7 @@ struct Options {
   std::vector<std::string> surfaces;     // --surface, repeatable: several give nested labels
   std::vector<std::string> label_sizes;  // --label-cell-size L:S, repeatable
   std::string label_size_file;           // --label-cell-size-file F, lines "L S"
-  std::string image_interpolation = "nearest";  // --image-interpolation nearest|trilinear
+  std::string image_interpolation = "trilinear";  // --image-interpolation nearest|trilinear
   double bounding_radius = 0;
   refine::MeshOptions mesh;
   bool list_implicit = false, quiet = false;
@@ -77,8 +77,10 @@ std::unique_ptr<oracles::Oracle> make_oracle(const Options& o) {
   }
   oracles::LabelImageOptions lo;
   if (o.image_interpolation == "trilinear") lo.interpolation = oracles::LabelInterpolation::Trilinear;
-  else if (o.image_interpolation != "nearest")
-    throw tools::UsageError("--image-interpolation " + o.image_interpolation + ": expected nearest or trilinear");
+  else if (o.image_interpolation == "nearest") lo.interpolation = oracles::LabelInterpolation::Nearest;
+  else
+    throw tools::UsageError("--image-interpolation " + o.image_interpolation +
+                            ": expected trilinear or nearest");
   return std::make_unique<oracles::LabelImageOracle>(io::read_image(o.image), lo);
 }
 
@@ -301,7 +303,8 @@ int main(int argc, char** argv) {
       ->allow_extra_args(false);
   app.add_option("--image", o.image, "labeled image (.nrrd .inr), label 0 outside");
   app.add_option("--image-interpolation", o.image_interpolation,
-                 "label function of --image: nearest (voxel faces, default) or trilinear (CGAL's)");
+                 "label function of --image: trilinear (default, CGAL's: a smooth boundary) or nearest (voxel faces: the staircase, "
+                 "exact crossings, no structure missed)");
   app.add_flag("--list-implicit", o.list_implicit, "list the built-in implicit surfaces");
   app.add_option("--facet-angle", fc.angle_deg, "lower bound on facet angles, degrees (default 30)");
   app.add_option("--facet-size", fc.size, "upper bound on surface Delaunay ball radii");

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // The optimizer sequence (optimize/optimizer.h): parsing, and odt,perturb,exude on sphere,
 // torus and tangle at cell size 0.05 reaching the issue's bounds (no dihedral angle below 15 or
-// above 165 degrees, volume within 0.1%, surface topology kept), and on a two-label image.
+// above 165 degrees, volume within 0.1%, surface topology kept), and on a two-label image under both label functions.
 #include "optimize_test_support.h"
 
 #include <map>
@@ -57,56 +57,66 @@ TEST_CASE("optimizer: odt,perturb,exude on sphere, torus and tangle reach 15..16
 }
 
 TEST_CASE("optimizer: a two-label image keeps its interface and per-label volumes") {
-  // Label 2 inside radius 0.4, label 1 up to 0.8 (voxels of 0.05).
-  LabelImage im;
-  const double h = 0.05;
-  const int n = int(2.0 / h) + 1;
-  im.dims = {std::size_t(n), std::size_t(n), std::size_t(n)};
-  im.spacing = {h, h, h};
-  im.origin = {-1, -1, -1};
-  im.labels.resize(std::size_t(n) * n * n);
-  for (int k = 0; k < n; ++k)
-    for (int j = 0; j < n; ++j)
-      for (int i = 0; i < n; ++i) {
-        const double r = norm(Point3{-1 + i * h, -1 + j * h, -1 + k * h});
-        im.labels[im.index(i, j, k)] = r < 0.4 ? 2 : (r < 0.8 ? 1 : 0);
-      }
-  const oracles::LabelImageOracle oracle(im);
-  refine::MeshComplex mc(oracle, delaunay::Triangulation3::Kind::regular);
-  refine::MeshOptions mo = options(small_scale() ? 0.2 : 0.1);
-  auto res = refine::mesh_domain(mc, mo);
-  REQUIRE(res.status == refine::MeshStatus::Done);
-  auto per_label = [](const optimize::QualityReport& q) {
-    std::map<int, double> v;
-    for (const auto& [l, lq] : q.labels) v[l] = lq.volume;
-    return v;
-  };
-  const auto q0 = optimize::mesh_quality(res.volume);
-  const auto s0 = res.surface_stats;
-  optimize::OptimizeOptions oo;
-  oo.sequence = optimize::parse_optimizers("odt,perturb,exude");
-  const auto rep = optimize::optimize_mesh(mc, oo);
-  mo.validate = true;
-  refine::extract_result(mc, mo, res);
-  const auto q1 = optimize::mesh_quality(res.volume);
-  std::printf("two-label image: min dihedral %.2f -> %.2f, max %.2f -> %.2f\n", q0.min_dihedral_deg,
-              q1.min_dihedral_deg, q0.max_dihedral_deg, q1.max_dihedral_deg);
-  INFO(res.validation_message);
-  CHECK(res.triangulation_valid);
-  CHECK(res.complex_valid);
-  CHECK(q1.min_dihedral_deg >= q0.min_dihedral_deg);
-  CHECK(q1.inverted_cells == 0);
-  CHECK(res.surface_stats.components == s0.components);
-  CHECK(res.surface_stats.euler_characteristic == s0.euler_characteristic);
-  CHECK(res.surface_stats.manifold);
-  CHECK(res.surface_stats.facets == s0.facets);
-  const auto v0 = per_label(q0), v1 = per_label(q1);
-  REQUIRE(v0.size() == 2);
-  REQUIRE(v1.size() == 2);
-  // The interface moves with its vertices and local re-triangulations: 0.2% at size 0.1; the
-  // sanitizer stage's size 0.2 leaves the inner ball (radius 0.4) two elements across, where one
-  // flip moves 1-2% of it.
-  const double tol = small_scale() ? 2e-2 : 2e-3;
-  for (const auto& [l, vol] : v0) CHECK(std::abs(v1.at(l) - vol) < tol * vol);
-  CHECK(rep.min_dihedral_after > rep.min_dihedral_before);
+  for (const auto interp :
+       {oracles::LabelInterpolation::Nearest, oracles::LabelInterpolation::Trilinear}) {
+    const bool tri = interp == oracles::LabelInterpolation::Trilinear;
+    CAPTURE(tri);
+    // Label 2 inside radius 0.4, label 1 up to 0.8 (voxels of 0.05).
+    LabelImage im;
+    const double h = 0.05;
+    const int n = int(2.0 / h) + 1;
+    im.dims = {std::size_t(n), std::size_t(n), std::size_t(n)};
+    im.spacing = {h, h, h};
+    im.origin = {-1, -1, -1};
+    im.labels.resize(std::size_t(n) * n * n);
+    for (int k = 0; k < n; ++k)
+      for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i) {
+          const double r = norm(Point3{-1 + i * h, -1 + j * h, -1 + k * h});
+          im.labels[im.index(i, j, k)] = r < 0.4 ? 2 : (r < 0.8 ? 1 : 0);
+        }
+    oracles::LabelImageOptions lo;
+    lo.interpolation = interp;
+    const oracles::LabelImageOracle oracle(im, lo);
+    refine::MeshComplex mc(oracle, delaunay::Triangulation3::Kind::regular);
+    refine::MeshOptions mo = options(small_scale() ? 0.2 : 0.1);
+    auto res = refine::mesh_domain(mc, mo);
+    REQUIRE(res.status == refine::MeshStatus::Done);
+    auto per_label = [](const optimize::QualityReport& q) {
+      std::map<int, double> v;
+      for (const auto& [l, lq] : q.labels) v[l] = lq.volume;
+      return v;
+    };
+    const auto q0 = optimize::mesh_quality(res.volume);
+    const auto s0 = res.surface_stats;
+    optimize::OptimizeOptions oo;
+    oo.sequence = optimize::parse_optimizers("odt,perturb,exude");
+    const auto rep = optimize::optimize_mesh(mc, oo);
+    mo.validate = true;
+    refine::extract_result(mc, mo, res);
+    const auto q1 = optimize::mesh_quality(res.volume);
+    std::printf("two-label image (%s): min dihedral %.2f -> %.2f, max %.2f -> %.2f\n",
+                tri ? "trilinear" : "nearest", q0.min_dihedral_deg, q1.min_dihedral_deg,
+                q0.max_dihedral_deg, q1.max_dihedral_deg);
+    INFO(res.validation_message);
+    CHECK(res.triangulation_valid);
+    CHECK(res.complex_valid);
+    CHECK(q1.min_dihedral_deg >= q0.min_dihedral_deg);
+    CHECK(q1.inverted_cells == 0);
+    CHECK(res.surface_stats.components == s0.components);
+    CHECK(res.surface_stats.euler_characteristic == s0.euler_characteristic);
+    CHECK(res.surface_stats.manifold);
+    CHECK(res.surface_stats.facets == s0.facets);
+    const auto v0 = per_label(q0), v1 = per_label(q1);
+    REQUIRE(v0.size() == 2);
+    REQUIRE(v1.size() == 2);
+    // The interface moves with its vertices and local re-triangulations: on voxel faces (nearest)
+    // 0.16% of the inner ball at size 0.1; the trilinear interface is curved inside the voxels and
+    // ODT's moves change the inner ball by 0.39-0.44% (0.11% at size 0.05: it shrinks like h^2,
+    // a discretization effect). The sanitizer stage's size 0.2 leaves the inner ball (radius 0.4)
+    // two elements across, where one flip moves 1-2% of it.
+    const double tol = small_scale() ? 3e-2 : (tri ? 6e-3 : 2e-3);
+    for (const auto& [l, vol] : v0) CHECK(std::abs(v1.at(l) - vol) < tol * vol);
+    CHECK(rep.min_dihedral_after > rep.min_dihedral_before);
+  }
 }

@@ -42,6 +42,14 @@ LabelImage make_image() {
   return im;
 }
 
+/// The nearest-voxel label function (the default is Trilinear): the tests below that check voxel
+/// labels and face crossings are about this one.
+LabelImageOptions nearest() {
+  LabelImageOptions o;
+  o.interpolation = LabelInterpolation::Nearest;
+  return o;
+}
+
 std::string error_of(const LabelImage& im) {
   try {
     LabelImageOracle o(im);
@@ -55,7 +63,7 @@ std::string error_of(const LabelImage& im) {
 
 TEST_CASE("label_image_oracle: labels are the voxel labels, 0 outside the image") {
   const LabelImage im = make_image();
-  const LabelImageOracle o(im);
+  const LabelImageOracle o(im, nearest());
   CHECK(o.labels() == std::vector<int>{1, 2, 3});
   CHECK(o.bbox().lo.x == doctest::Approx(-1.0));
   CHECK(o.bbox().hi.z == doctest::Approx(1.0));
@@ -74,7 +82,7 @@ TEST_CASE("label_image_oracle: labels are the voxel labels, 0 outside the image"
 }
 
 TEST_CASE("label_image_oracle: intersect returns the first label change, on a voxel face") {
-  const LabelImageOracle o(make_image());
+  const LabelImageOracle o(make_image(), nearest());
   std::mt19937 rng(2);
   std::uniform_real_distribution<double> u(-1.1, 1.1);
   int hits = 0;
@@ -109,7 +117,7 @@ TEST_CASE("label_image_oracle: intersect returns the first label change, on a vo
 }
 
 TEST_CASE("label_image_oracle: segments through voxel edges and corners") {
-  const LabelImageOracle o(make_image());
+  const LabelImageOracle o(make_image(), nearest());
   // Along a line of voxel corners, from outside the image into the ball.
   const auto x = o.intersect({-1.5, -1.5, -1.5}, {0, 0, 0});
   REQUIRE(x.has_value());
@@ -123,7 +131,7 @@ TEST_CASE("label_image_oracle: segments through voxel edges and corners") {
   LabelImage full;
   full.dims = {3, 3, 3};
   full.labels.assign(27, 5);
-  const LabelImageOracle f(full);
+  const LabelImageOracle f(full, nearest());
   const auto y = f.intersect({1, 1, 1}, {4, 1, 1});
   REQUIRE(y.has_value());
   CHECK(y->point.x == doctest::Approx(2.5));
@@ -135,7 +143,7 @@ TEST_CASE("label_image_oracle: segments through voxel edges and corners") {
 }
 
 TEST_CASE("label_image_oracle: initial points cover every component of every label") {
-  const LabelImageOracle o(make_image());
+  const LabelImageOracle o(make_image(), nearest());
   const auto pts = o.initial_points(1);
   // label 1, label 2, label 3 and the label-0 cavity; the first point of each component is the
   // lower-z face of its first voxel, then 3 more on its boundary.
@@ -182,7 +190,7 @@ TEST_CASE("label_image_oracle: initial points cover every component of every lab
   two.labels[two.index(2, 1, 1)] = 7;
   two.labels[two.index(7, 2, 2)] = 7;
   std::set<int> tc;
-  for (const auto& p : LabelImageOracle(two).initial_points(1)) tc.insert(p.component);
+  for (const auto& p : LabelImageOracle(two, nearest()).initial_points(1)) tc.insert(p.component);
   CHECK(tc.size() == 2);
 }
 
@@ -223,7 +231,7 @@ TEST_CASE("oracle: pair patch ids are stable and invertible") {
 
 TEST_CASE("label_image_oracle: intersect_all matches the label changes along a voxel row") {
   const LabelImage im = make_image();
-  const LabelImageOracle o(im);
+  const LabelImageOracle o(im, nearest());
   Intersection x[32];
   for (std::size_t j = 0; j < 40; j += 3)
     for (std::size_t k = 0; k < 40; k += 3) {
@@ -341,7 +349,7 @@ TEST_CASE("label_image_oracle: a nearest-label crossing lies exactly on the voxe
                        im.origin[2] + double(k) * 0.125};
         im.labels[i + 16 * (j + 16 * k)] = norm(c) < 0.7 ? 1 : 0;
       }
-  const LabelImageOracle o(im);
+  const LabelImageOracle o(im, nearest());
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> u(-1, 1);
   int hits = 0;
@@ -381,7 +389,7 @@ TEST_CASE("label_image_oracle: initial points and crossings share each voxel fac
         const Point3 p{-1 + double(i) * h, -1 + double(j) * h, -1 + double(k) * h};
         im.labels[im.index(i, j, k)] = norm(p) < 0.35 ? 3 : (norm(p) < 0.8 ? (p.x < 0.02 ? 1 : 2) : 0);
       }
-  const LabelImageOracle o(im);
+  const LabelImageOracle o(im, nearest());
   const auto pts = o.initial_points(200);
   REQUIRE(pts.size() >= 40);
   int checked = 0;

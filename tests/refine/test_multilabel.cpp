@@ -33,7 +33,12 @@ LabelImage nested_balls(double h) {
 }  // namespace
 
 TEST_CASE("multilabel: nested balls of a label image give two consistent interfaces") {
-  const oracles::LabelImageOracle oracle(nested_balls(0.05));
+  // Both label functions: the default (Trilinear) and the voxel faces (Nearest), whose crossings
+  // are exact and where the bugs of these fixtures were caught.
+  oracles::LabelImageOptions lo;
+  SUBCASE("nearest") { lo.interpolation = oracles::LabelInterpolation::Nearest; }
+  SUBCASE("trilinear") { lo.interpolation = oracles::LabelInterpolation::Trilinear; }
+  const oracles::LabelImageOracle oracle(nested_balls(0.05), lo);
   refine::MeshOptions opt;
   opt.facet.size = 0.15;
   opt.cell.size = 0.15;
@@ -110,7 +115,11 @@ TEST_CASE("multilabel: triple junctions (a split ball with an inner ball) termin
         im.labels[im.index(i, j, k)] = std::uint16_t(l);
         if (l) voxel_volume[l] += h * h * h;
       }
-  const oracles::LabelImageOracle oracle(im);
+  // Both label functions, as above.
+  oracles::LabelImageOptions lo;
+  SUBCASE("nearest") { lo.interpolation = oracles::LabelInterpolation::Nearest; }
+  SUBCASE("trilinear") { lo.interpolation = oracles::LabelInterpolation::Trilinear; }
+  const oracles::LabelImageOracle oracle(im, lo);
   refine::MeshOptions opt;
   opt.facet.size = 0.1;
   opt.facet.distance = 0.02;
