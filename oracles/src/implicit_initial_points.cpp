@@ -10,6 +10,8 @@
 #include "tessera/common/error.h"
 #include "tessera/oracles/implicit_oracle.h"
 
+#include "farthest_point.h"
+
 namespace tessera::oracles {
 
 namespace {
@@ -149,14 +151,12 @@ std::vector<InitialPoint> ImplicitOracle::initial_points(std::size_t n_hint) con
     for (std::size_t c : chosen)
       for (std::size_t e = 0; e < edges.size(); ++e)
         dist[e] = std::min(dist[e], squared_distance(mid[e], mid[c]));
+    std::size_t far = detail::first_max(dist);
     while (chosen.size() < std::min(n_hint, edges.size())) {
-      const std::size_t far =
-          std::size_t(std::max_element(dist.begin(), dist.end()) - dist.begin());
       if (!(dist[far] > 0)) break;
       chosen.push_back(far);
       chosen_component.push_back(group_of_root[cells.find(edge_cell(edges[far]))]);
-      for (std::size_t e = 0; e < edges.size(); ++e)
-        dist[e] = std::min(dist[e], squared_distance(mid[e], mid[far]));
+      far = detail::shrink_and_argmax(mid, mid[far], dist);
     }
   }
   // At least min_points_per_component points per group (a lone seed often has no restricted
@@ -181,21 +181,22 @@ std::vector<InitialPoint> ImplicitOracle::initial_points(std::size_t n_hint) con
           const auto [a, b] = edge_ends(edges[e]);
           return 0.5 * (a + b);
         };
+        std::vector<Point3> gm(ge.size());
+        for (std::size_t m = 0; m < ge.size(); ++m) gm[m] = mid_of(ge[m]);
         std::vector<double> dist(ge.size(), inf);
         for (std::size_t c = 0; c < chosen.size(); ++c)
-          if (chosen_component[c] == g)
+          if (chosen_component[c] == g) {
+            const Point3 pc = mid_of(chosen[c]);
             for (std::size_t m = 0; m < ge.size(); ++m)
-              dist[m] = std::min(dist[m], squared_distance(mid_of(ge[m]), mid_of(chosen[c])));
+              dist[m] = std::min(dist[m], squared_distance(gm[m], pc));
+          }
+        std::size_t far = detail::first_max(dist);
         while (per_group[std::size_t(g)] < kmin) {
-          const std::size_t far =
-              std::size_t(std::max_element(dist.begin(), dist.end()) - dist.begin());
           if (!(dist[far] > 0)) break;
           chosen.push_back(ge[far]);
           chosen_component.push_back(g);
           ++per_group[std::size_t(g)];
-          const Point3 pf = mid_of(ge[far]);
-          for (std::size_t m = 0; m < ge.size(); ++m)
-            dist[m] = std::min(dist[m], squared_distance(mid_of(ge[m]), pf));
+          far = detail::shrink_and_argmax(gm, gm[far], dist);
         }
       }
     }
@@ -295,13 +296,11 @@ std::vector<InitialPoint> ImplicitOracle::initial_points(std::size_t n_hint) con
           }
       std::vector<double> dist(hits.size());
       for (std::size_t m = 0; m < hits.size(); ++m) dist[m] = squared_distance(hits[m], extra[e]);
+      std::size_t far = detail::first_max(dist);
       for (std::size_t added = 1; added < kmin && !hits.empty(); ++added) {
-        const std::size_t far =
-            std::size_t(std::max_element(dist.begin(), dist.end()) - dist.begin());
         if (!(dist[far] > 0)) break;
         out.push_back({hits[far], g});
-        for (std::size_t m = 0; m < hits.size(); ++m)
-          dist[m] = std::min(dist[m], squared_distance(hits[m], hits[far]));
+        far = detail::shrink_and_argmax(hits, hits[far], dist);
       }
     }
   }

@@ -13,6 +13,8 @@
 #include "tessera/oracles/label_components.h"
 #include "tessera/oracles/label_image_oracle.h"
 
+#include "farthest_point.h"
+
 namespace tessera::oracles {
 
 namespace {
@@ -87,28 +89,6 @@ void boundary_faces(const T* v, const std::array<std::size_t, 3>& d, std::vector
     }
 }
 
-/// Index of the first largest entry (std::max_element's answer).
-std::size_t first_max(const std::vector<double>& dist) {
-  return std::size_t(std::max_element(dist.begin(), dist.end()) - dist.begin());
-}
-
-/// Farthest-point sampling step: dist[m] = min(dist[m], |pts[m] - q|^2), and the index of the
-/// first largest new entry, in one pass (the two passes of min-update and max_element).
-std::size_t shrink_and_argmax(const std::vector<Point3>& pts, const Point3& q,
-                              std::vector<double>& dist) {
-  std::size_t best = 0;
-  double best_d = -std::numeric_limits<double>::infinity();
-  for (std::size_t m = 0; m < pts.size(); ++m) {
-    const double nd = std::min(dist[m], squared_distance(pts[m], q));
-    dist[m] = nd;
-    if (nd > best_d) {
-      best_d = nd;
-      best = m;
-    }
-  }
-  return best;
-}
-
 }  // namespace
 
 std::vector<InitialPoint> LabelImageOracle::initial_points(std::size_t n_hint) const {
@@ -163,11 +143,11 @@ std::vector<InitialPoint> LabelImageOracle::initial_points(std::size_t n_hint) c
       const Point3 p = out[sd].point;
       std::vector<double> dist(f.size());
       for (std::size_t m = 0; m < f.size(); ++m) dist[m] = squared_distance(f[m], p);
-      std::size_t far = first_max(dist);
+      std::size_t far = detail::first_max(dist);
       for (std::size_t added = 1; added < kmin && !f.empty(); ++added) {
         if (!(dist[far] > 0)) break;
         out.push_back({f[far], int(sd)});
-        far = shrink_and_argmax(f, f[far], dist);
+        far = detail::shrink_and_argmax(f, f[far], dist);
       }
     }
   }
@@ -213,11 +193,11 @@ std::vector<InitialPoint> LabelImageOracle::initial_points(std::size_t n_hint) c
       // chosen ones are snapped to the interpolated boundary (snapping all 20000 candidates, a
       // bisection each, was a third of the meshing time of a 100^3 image at 4-voxel size).
       std::vector<InitialPoint> chosen;
-      std::size_t far = first_max(dist);
+      std::size_t far = detail::first_max(dist);
       while (out.size() + chosen.size() < n_hint && !cand.empty()) {
         if (!(dist[far] > 0)) break;
         chosen.push_back({cand[far], cand_comp[far]});
-        far = shrink_and_argmax(cand, cand[far], dist);
+        far = detail::shrink_and_argmax(cand, cand[far], dist);
       }
       if (options_.interpolation == LabelInterpolation::Trilinear) snap_to_boundary(chosen);
       out.insert(out.end(), chosen.begin(), chosen.end());
