@@ -365,12 +365,14 @@ void RestrictedComplex::update(const std::vector<Index>& destroyed,
   for (Index c : created) label_[c] = kUnknownLabel;
   for (Index c : created) evaluate_cell(c);
   // 3. Evaluate every facet of a created cell once (a facet between two created cells is
-  //    evaluated from the one with the smaller id).
+  //    evaluated from the one with the smaller id). Most facets have the same label on both
+  //    sides and are no surface facet: tested here, without the call.
   for (Index c : created) {
-    if (label_[c] != 0) changes.new_cells.push_back(c);
+    const int lc = label_[c];
+    if (lc != 0) changes.new_cells.push_back(c);
     for (int k = 0; k < 4; ++k) {
       const Index n = dt_.neighbor(c, k);
-      if (round_[n] == round_counter_ && n < c) continue;
+      if (label_[n] == lc || (round_[n] == round_counter_ && n < c)) continue;
       evaluate_facet(c, k, changes);
     }
   }
