@@ -141,6 +141,7 @@ std::size_t LabelImageOracle::sampled_walk(const Point3& a, const Point3& b, Int
     else if (s <= steps) t = span->first + (span->second - span->first) * double(s) / double(steps);
     else t = 1.0;
     if (t <= prev_t && s > 0) continue;
+    if (t == 0.0) continue;  // a itself (the segment starts inside the box): prev_l
     int l = label(at(t));
     while (l != prev_l) {
       // label(lo) == prev_l, label(hi) != prev_l.
