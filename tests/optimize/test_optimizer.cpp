@@ -8,6 +8,7 @@
 
 #include "tessera/common/error.h"
 #include "tessera/oracles/label_image_oracle.h"
+#include "support/label_images.h"
 
 using namespace optimize_test;
 
@@ -62,19 +63,7 @@ TEST_CASE("optimizer: a two-label image keeps its interface and per-label volume
     const bool tri = interp == oracles::LabelInterpolation::Trilinear;
     CAPTURE(tri);
     // Label 2 inside radius 0.4, label 1 up to 0.8 (voxels of 0.05).
-    LabelImage im;
-    const double h = 0.05;
-    const int n = int(2.0 / h) + 1;
-    im.dims = {std::size_t(n), std::size_t(n), std::size_t(n)};
-    im.spacing = {h, h, h};
-    im.origin = {-1, -1, -1};
-    im.labels.resize(std::size_t(n) * n * n);
-    for (int k = 0; k < n; ++k)
-      for (int j = 0; j < n; ++j)
-        for (int i = 0; i < n; ++i) {
-          const double r = norm(Point3{-1 + i * h, -1 + j * h, -1 + k * h});
-          im.labels[im.index(i, j, k)] = r < 0.4 ? 2 : (r < 0.8 ? 1 : 0);
-        }
+    const LabelImage im = test_images::nested_balls(0.05, 0.4, 0.8);
     oracles::LabelImageOptions lo;
     lo.interpolation = interp;
     const oracles::LabelImageOracle oracle(im, lo);

@@ -13,6 +13,7 @@
 #include "tessera/oracles/label_sizing.h"
 #include "tessera/refine/mesher.h"
 #include "tessera/refine/restricted_complex.h"
+#include "support/label_images.h"
 
 using namespace tessera;
 
@@ -20,22 +21,7 @@ namespace {
 // Label 1: the shell 0.4 < r < 0.9; label 2: the ball r < 0.4 (nested, so no curve where
 // three labels meet: the restricted surface can be a 2-manifold, which the default manifold
 // criterion needs).
-LabelImage split_ball(double h) {
-  LabelImage im;
-  const int n = int(2.0 / h) + 1;
-  im.dims = {std::size_t(n), std::size_t(n), std::size_t(n)};
-  im.spacing = {h, h, h};
-  im.origin = {-1, -1, -1};
-  im.labels.resize(std::size_t(n) * n * n);
-  for (int k = 0; k < n; ++k)
-    for (int j = 0; j < n; ++j)
-      for (int i = 0; i < n; ++i) {
-        const Point3 p{-1 + i * h, -1 + j * h, -1 + k * h};
-        const double r = norm(p);
-        im.labels[im.index(i, j, k)] = r < 0.4 ? 2 : (r < 0.9 ? 1 : 0);
-      }
-  return im;
-}
+LabelImage split_ball(double h) { return test_images::nested_balls(h, 0.4, 0.9); }
 
 struct PerLabel {
   double volume = 0;

@@ -10,26 +10,13 @@
 
 #include "tessera/oracles/label_image_oracle.h"
 #include "tessera/refine/mesher.h"
+#include "support/label_images.h"
 
 using namespace tessera;
 
 namespace {
 // Label 2 inside radius 0.4, label 1 up to radius 0.8, 0 outside; voxel size h.
-LabelImage nested_balls(double h) {
-  LabelImage im;
-  const int n = int(2.0 / h) + 1;
-  im.dims = {std::size_t(n), std::size_t(n), std::size_t(n)};
-  im.spacing = {h, h, h};
-  im.origin = {-1, -1, -1};
-  im.labels.resize(std::size_t(n) * n * n);
-  for (int k = 0; k < n; ++k)
-    for (int j = 0; j < n; ++j)
-      for (int i = 0; i < n; ++i) {
-        const double r = norm(Point3{-1 + i * h, -1 + j * h, -1 + k * h});
-        im.labels[im.index(i, j, k)] = r < 0.4 ? 2 : (r < 0.8 ? 1 : 0);
-      }
-  return im;
-}
+LabelImage nested_balls(double h) { return test_images::nested_balls(h, 0.4, 0.8); }
 }  // namespace
 
 TEST_CASE("multilabel: nested balls of a label image give two consistent interfaces") {
