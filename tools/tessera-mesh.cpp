@@ -237,6 +237,7 @@ int run(Options& o) {
   j["max_surface_distance"] = s.max_surface_distance;
   j["max_center_distance"] = s.max_center_distance;
   j["status"] = refine::to_string(r.status);
+  if (!o.image.empty()) j["image_interpolation"] = o.image_interpolation;  // the label function used
   j["encroachments"] = r.encroachments;
   j["sliver_steps"] = r.sliver_steps;
   j["sliver_budget_reached"] = r.sliver_budget_reached;

@@ -137,9 +137,9 @@ expect_exit 0 "trilinear label interpolation" -- "$M" --image "$WORK/two.nrrd" -
 json_check "$WORK/tri.json" "sorted(j['labels'])==['1','2'] and j['components']==2 and j['manifold'] and abs(j['labels']['2']['volume']-4/3*3.14159*7**3)<0.1*4/3*3.14159*7**3" "trilinear image: two labels, inner ball volume"
 # Trilinear is the default: the same mesh without the flag; nearest meshes the voxel faces.
 expect_exit 0 "default label interpolation" -- "$M" --image "$WORK/two.nrrd" --facet-size 4 --facet-distance 0.4 --cell-size 4 --quiet --stats-json "$WORK/tri_default.json"
-json_check "$WORK/tri_default.json" "j['vertices']==json.load(open('$WORK/tri.json'))['vertices'] and j['cells']==json.load(open('$WORK/tri.json'))['cells']" "default label function is trilinear"
+json_check "$WORK/tri_default.json" "j['vertices']==json.load(open('$WORK/tri.json'))['vertices'] and j['cells']==json.load(open('$WORK/tri.json'))['cells'] and j['image_interpolation']=='trilinear'" "default label function is trilinear"
 expect_exit 0 "nearest label interpolation" -- "$M" --image "$WORK/two.nrrd" --image-interpolation nearest --facet-size 4 --facet-distance 0.4 --cell-size 4 --quiet --stats-json "$WORK/nearest.json"
-json_check "$WORK/nearest.json" "sorted(j['labels'])==['1','2'] and j['manifold'] and j['vertices']!=json.load(open('$WORK/tri.json'))['vertices']" "nearest image: two labels, another mesh"
+json_check "$WORK/nearest.json" "sorted(j['labels'])==['1','2'] and j['manifold'] and j['vertices']!=json.load(open('$WORK/tri.json'))['vertices'] and j['image_interpolation']=='nearest'" "nearest image: two labels, another mesh"
 expect_exit 2 "bad interpolation" -- "$M" --image "$WORK/two.nrrd" --image-interpolation cubic --quiet
 expect_stderr "image-interpolation" "bad interpolation is named"
 expect_exit 2 "tessera-quality on a missing file" -- "$Q" "$WORK/none.mesh"
