@@ -18,6 +18,13 @@ tessera_add_layer_tests(delaunay "tessera_delaunay;tessera_io" "unit;delaunay")
 tessera_add_layer_tests(oracles "tessera_oracles;tessera_io" "unit;oracles")
 tessera_add_layer_tests(refine "tessera_refine;tessera_io" "unit;refine")
 tessera_add_layer_tests(optimize "tessera_optimize;tessera_io" "unit;optimize")
+# Triangulation3's batch conflict search runs an AVX2 copy when the CPU has it; the SSE2 copy
+# (the fallback) runs the same tests with TESSERA_DISABLE_AVX2 set.
+foreach(t delaunay_triangulation3 delaunay_triangulation3_regular)
+  add_test(NAME ${t}_sse2 COMMAND ${t})
+  set_tests_properties(${t}_sse2 PROPERTIES ENVIRONMENT TESSERA_DISABLE_AVX2=1
+                       LABELS "unit;delaunay" TIMEOUT 600)
+endforeach()
 tessera_add_layer_tests(io "tessera_io;tessera_oracles" "unit;io")
 
 # Differential tests against CGAL (the reference, never linked into the library).

@@ -9,8 +9,12 @@
 
 namespace tessera::delaunay {
 
+namespace {
+/// hilbert_key's body, in line, so that the batch loop below can give `bits` as a constant
+/// (fixed trip counts: the loops unroll and no loop exit is mispredicted).
 template <int D>
-std::uint64_t hilbert_key(const std::uint32_t (&q)[D], int bits) {
+[[gnu::always_inline]] inline std::uint64_t hilbert_key_impl(const std::uint32_t (&q)[D],
+                                                           int bits) {
   // Skilling's AxesToTranspose: turn axis coordinates into the "transposed" Hilbert index, then
   // interleave its bits (most significant first) into one integer.
   std::uint32_t x[D];
@@ -38,6 +42,12 @@ std::uint64_t hilbert_key(const std::uint32_t (&q)[D], int bits) {
   for (int b = bits - 1; b >= 0; --b)
     for (int i = 0; i < D; ++i) key = (key << 1) | ((x[i] >> b) & 1u);
   return key;
+}
+}  // namespace
+
+template <int D>
+std::uint64_t hilbert_key(const std::uint32_t (&q)[D], int bits) {
+  return hilbert_key_impl<D>(q, bits);
 }
 
 namespace {
@@ -87,17 +97,28 @@ Grid<D> make_grid(const double* coords, std::size_t n) {
   return g;
 }
 
-template <int D>
-std::uint64_t key_of(const Grid<D>& g, const double* p) {
-  std::uint32_t q[D];
-  const double max_cell = double((std::uint64_t(1) << g.bits) - 1);
-  for (int k = 0; k < D; ++k) {
-    double c = (p[k] / 2 - g.lo[k] / 2) * 2 * g.scale[k];
-    if (!(c >= 0)) c = 0;  // also catches NaN
-    if (c > max_cell) c = max_cell;
-    q[k] = std::uint32_t(c);
+/// Keys of n points (bits = BITS == g.bits, a constant: see hilbert_key_impl).
+template <int D, int BITS>
+void keys_of(const Grid<D>& g, const double* coords, std::size_t n, std::uint64_t* keys) {
+  const double max_cell = double((std::uint64_t(1) << BITS) - 1);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double* p = coords + std::size_t(D) * i;
+    std::uint32_t q[D];
+    for (int k = 0; k < D; ++k) {
+      double c = (p[k] / 2 - g.lo[k] / 2) * 2 * g.scale[k];
+      if (!(c >= 0)) c = 0;  // also catches NaN
+      if (c > max_cell) c = max_cell;
+      q[k] = std::uint32_t(c);
+    }
+    keys[i] = hilbert_key_impl<D>(q, BITS);
   }
-  return hilbert_key<D>(q, g.bits);
+}
+
+/// keys_of with the constant g.bits (bits_for's range is [4, 63 / D]).
+template <int D, int... B>
+void keys_dispatch(const Grid<D>& g, const double* coords, std::size_t n, std::uint64_t* keys,
+                   std::integer_sequence<int, B...>) {
+  ((g.bits == B + 4 ? keys_of<D, B + 4>(g, coords, n, keys) : void()), ...);
 }
 
 /// LSD radix sort of (key, index) pairs on the low `key_bits` bits of the key (11-bit digits);
@@ -145,7 +166,7 @@ std::vector<Index> spatial_sort(const double* coords, std::size_t n, const Spati
   // Keys in input order (sequential reads of the coordinates); the rounds then gather 8-byte
   // keys instead of D doubles at shuffled positions.
   std::vector<std::uint64_t> keys(n);
-  for (std::size_t i = 0; i < n; ++i) keys[i] = key_of<D>(g, coords + std::size_t(D) * i);
+  keys_dispatch<D>(g, coords, n, keys.data(), std::make_integer_sequence<int, 63 / D - 3>{});
   const int key_bits = D * g.bits;
   std::vector<std::pair<std::uint64_t, Index>> scratch, tmp;
   if (!options.brio) {

@@ -32,53 +32,87 @@ Index Triangulation3::random_cell_hint_() const {
   return NONE;
 }
 
-Index Triangulation3::walk_inexact_(const Point3& p, Index c) const {
+Index Triangulation3::walk_inexact_(const Point3& p, Index c, double cert_eps,
+                                    bool* certified) const {
   // Plain doubles, no guarantee: may stop early or wander; the exact walk checks and finishes.
+  // A step evaluates the four orientations (no branch on them) and crosses the first facet, in
+  // the order start, start + 1, ... (start random), that p sees from outside, the facet back to
+  // the previous cell excepted: the walk of one test per facet until the first negative, with
+  // the same steps and the same random draws, without its unpredictable branches.
+  if (certified != nullptr) *certified = false;
   Index prev = NONE;
   std::uint64_t steps = 0;
+  const Index* const cvx = cell_vertex_.data();
+  const Index* const cnb = cell_neighbor_.data();
+  const Point3* const pts = points_.data();
   for (int step = 0; step < INEXACT_WALK_STEPS; ++step) {
-    const Index* cv = &cell_vertex_[4 * c];
-    int inf = -1;
-    for (int k = 0; k < 4; ++k)
-      if (cv[k] == INFINITE_VERTEX) inf = k;
-    if (inf >= 0) {
-      if (prev != NONE) break;  // stepped out of the hull: let the exact walk confirm
-      prev = c;
-      c = cell_neighbor_[4 * c + Index(inf)] >> 2;
-      continue;
-    }
-    const Point3* q[4] = {&points_[cv[0]], &points_[cv[1]], &points_[cv[2]], &points_[cv[3]]};
-    const int start = int(xorshift(rng_) & 3u);
-    bool moved = false;
-    for (int i = 0; i < 4; ++i) {
-      const int k = (start + i) & 3;
-      const Index n = cell_neighbor_[4 * c + Index(k)] >> 2;
-      if (n == prev) continue;
-      const Point3* save = q[k];
-      q[k] = &p;
-      const double o = detail::orient3d_value(*q[0], *q[1], *q[2], *q[3]);
-      q[k] = save;
-      if (o < 0) {
+    const Index* cv = cvx + 4 * std::size_t(c);
+    // INFINITE_VERTEX has the top bit set (so would a slot >= 2^31: the test below is exact)
+    if ((cv[0] | cv[1] | cv[2] | cv[3]) >> 31) [[unlikely]] {
+      int inf = -1;
+      for (int k = 0; k < 4; ++k)
+        if (cv[k] == INFINITE_VERTEX) inf = k;
+      if (inf >= 0) {
+        if (prev != NONE) break;  // stepped out of the hull: let the exact walk confirm
         prev = c;
-        c = n;
-        moved = true;
-        break;
+        c = cnb[4 * std::size_t(c) + Index(inf)] >> 2;
+        continue;
       }
     }
+    const Point3& a = pts[cv[0]];
+    const Point3& b = pts[cv[1]];
+    const Point3& d2 = pts[cv[2]];
+    const Point3& d3 = pts[cv[3]];
+    const Index* cn = cnb + 4 * std::size_t(c);
+    const Index n0 = cn[0] >> 2, n1 = cn[1] >> 2, n2 = cn[2] >> 2, n3 = cn[3] >> 2;
+    const double o0 = detail::orient3d_value(p, b, d2, d3);
+    const double o1 = detail::orient3d_value(a, p, d2, d3);
+    const double o2 = detail::orient3d_value(a, b, p, d3);
+    const double o3 = detail::orient3d_value(a, b, d2, p);
+    const unsigned neg =
+        unsigned((o0 < 0) & (n0 != prev)) | unsigned((o1 < 0) & (n1 != prev)) << 1 |
+        unsigned((o2 < 0) & (n2 != prev)) << 2 | unsigned((o3 < 0) & (n3 != prev)) << 3;
+    const unsigned start = unsigned(xorshift(rng_) & 3u);
     ++steps;
-    if (!moved) break;
+    if (neg == 0) {
+      // orient3d_value is orient3d_filter's determinant: beyond the static bound its sign is
+      // exact, so p is strictly inside c (cert_eps is 0 unless the bound holds for p).
+      if (certified != nullptr)
+        *certified =
+            cert_eps > 0 && o0 > cert_eps && o1 > cert_eps && o2 > cert_eps && o3 > cert_eps;
+      break;
+    }
+    const unsigned k = (start + unsigned(__builtin_ctz(((neg | neg << 4) >> start) & 15u))) & 3u;
+    prev = c;
+    c = cn[k] >> 2;
   }
   if (steps >= std::uint64_t(INEXACT_WALK_STEPS)) ++counters_.exact_walk_restarts;
   counters_.walk_steps += steps;
   return c;
 }
 
-Location Triangulation3::locate_(const Point3& p, Index hint) const {
+Location Triangulation3::locate_(const Point3& p, Index hint, bool slot_point) const {
   Location loc;
   if (!built_) return loc;
   Index c = (hint != NONE && hint < cell_capacity() && is_cell_alive(hint)) ? hint
                                                                             : random_cell_hint_();
-  c = walk_inexact_(p, c);
+  // During a batch, the static orient3d bound holds for the points of vertex slots (all in the
+  // batch's box): a certified last cell of the plain walk is the exact walk's answer, which
+  // would test its four facets (one random draw, one step) and find p strictly inside.
+  bool certified = false;
+  c = walk_inexact_(p, c, slot_point ? static_orient_eps_ : 0.0, &certified);
+  if (certified) {
+    xorshift(rng_);  // the exact walk's draw: the same random sequence as without this shortcut
+    ++counters_.walk_steps;
+    for (int k = 0; k < 4; ++k) {  // the conflict search starts here (see below)
+      const Index n = cell_neighbor_[4 * c + Index(k)] >> 2;
+      __builtin_prefetch(&cell_vertex_[4 * n]);
+      __builtin_prefetch(&cell_mark_[n]);
+    }
+    loc.cell = c;
+    loc.type = LocateType::in_cell;
+    return loc;
+  }
   Index prev = NONE;
   for (std::uint64_t step = 0;; ++step) {
     ++counters_.walk_steps;

@@ -340,25 +340,31 @@ class Triangulation3 {
   std::vector<Index> conflict_cells_;    ///< cells of the conflict region (MARK_CONFLICT set)
   std::vector<Index> boundary_facets_;   ///< facets 4c+k of conflict cells whose neighbour is outside
   std::vector<Index> created_cells_;     ///< cells created by the last star
+  std::vector<Index> search_scratch_;    ///< candidates of find_conflicts_ (only grows)
   std::vector<Index> orphan_hidden_;     ///< hidden points to re-attach after a star
   std::vector<Index> newly_hidden_;      ///< vertices hidden by the last insertion
   struct EdgeSlot { std::uint64_t key; Index facet; };
   std::vector<EdgeSlot> edge_table_;     ///< edge -> facet, for huge cavities
   std::vector<Index> edge_matrix_;       ///< directed local edge -> facet, nb x nb
-  std::vector<Index> vertex_tag_;        ///< per vertex slot: local id during a star, else NONE
+  std::vector<Index> vertex_tag_;        ///< star scratch: slot u + 2 (mod 2^32) of vertex u,
+                                         ///< INFINITE_VERTEX in slot 0; garbage between
+                                         ///< operations (star step (1)); size >= slots + 2
   std::vector<Index> tagged_;            ///< scratch of the star's vertex tagging (occurrences,
-                                         ///< local ids, tagged vertices; see star step (1)):
+                                         ///< local ids, matrix entries; see star step (1)):
                                          ///< only grows, its size is not the tag count
 
   /// Batch mode: star_conflict_region_ records vertex_cell_ only for the new vertex; I3 is
   /// restored by rebuild_vertex_cells_() at the end of the batch.
   bool lazy_vertex_cells_ = false;
   /// Batch mode only (0 otherwise): an in-sphere error bound valid for any five points of the
-  /// batch's bounding box (insphere_, triangulation3.cpp); cleared when the batch ends.
+  /// batch's bounding box (insert_batch_; used by insphere_ and find_conflicts_,
+  /// triangulation3_conflict.cpp); cleared when the batch ends.
   double static_insphere_eps_ = 0;
   double static_power_eps_ = 0;  ///< the same for the power test (regular), 0 when unused
+  double static_orient_eps_ = 0;  ///< the same for orient3d (detail::orient3d_filter's bound)
 
-  // ---- internal routines (triangulation3.cpp) ----
+  // ---- internal routines (triangulation3.cpp; the predicates and the conflict search in
+  // triangulation3_conflict.cpp; the star, hidden points, vertex links in triangulation3_star.cpp)
   /// Sets vertex_cell_ / infinite_cell_ from a pass over all cells (restores I3 for alive ones).
   void rebuild_vertex_cells_();
   /// incident_cells() from a known cell `start` containing v.
@@ -403,8 +409,13 @@ class Triangulation3 {
   void detach_hidden_(Index c);
 
   /// Visibility walk (triangulation3_locate.cpp).
-  Location locate_(const Point3& p, Index hint) const;
-  Index walk_inexact_(const Point3& p, Index c) const;
+  /// `slot_point`: p is the point of a vertex slot (then, during a batch, the static orient3d
+  /// bound may certify the inexact walk's last cell and the exact walk is skipped).
+  Location locate_(const Point3& p, Index hint, bool slot_point = false) const;
+  /// Plain-double walk from c; with cert_eps > 0, *certified tells whether the four
+  /// orientations of the returned cell exceed cert_eps (p strictly inside, certified).
+  Index walk_inexact_(const Point3& p, Index c, double cert_eps = 0,
+                      bool* certified = nullptr) const;
   Index random_cell_hint_() const;
   /// orient3d with the in-line filter of triangulation3_filters.h and the kernel fallback.
   Sign orient_(const Point3& a, const Point3& b, const Point3& c, const Point3& d) const;

@@ -1,0 +1,77 @@
+// SPDX-License-Identifier: MIT
+// The breadth-first search of Triangulation3::find_conflicts_ (triangulation3_conflict.cpp), as a
+// template on the conflict test. No include guard and no namespace on purpose: the .cpp
+// includes it twice, once plainly and once inside a `#pragma GCC target("avx2")` region (in
+// another namespace), so that the AVX2 sphere determinant can be inlined into its own copy of
+// the loop while the other copy stays SSE2 (runtime dispatch; std templates used here are
+// defined outside the region and keep the default target). Private to delaunay/src.
+
+/// The search, level by level: `cells` holds the region found so far (its first `nq` entries,
+/// all marked CONFLICT) and doubles as the queue; `facets` receives the boundary facets 4c+k (c
+/// in the region, its neighbour outside); `scratch` (only grows) holds the candidates.
+/// `test(n, nv)` decides the untested cell n (vertex slots nv).
+/// Each level (the cells found by the previous one) runs two branch-free loops: (a) collect
+/// the neighbours not seen yet (marked TESTED at once: "claimed"), requesting their vertex
+/// slots; (c) test them, appending the ones in conflict (TESTED becomes CONFLICT). (Requesting the
+/// candidates' points, in a loop (b) in between or a few candidates ahead in (c), was measured
+/// 0-5% slower: 10^6 uniform.) The boundary facets are then listed by one pass over the
+/// region. Same cells in the same order as a queue-driven search (a level is the FIFO queue's
+/// next stretch) and the same facets in the same order (each facet of a region cell is visited
+/// once, in queue order), but no branch depends on the marks or the answers: the search's
+/// loads are cache misses (the cells around a new point were last touched a BRIO round ago),
+/// and a mispredicted branch per visit would keep them from overlapping.
+template <class Test>
+[[gnu::always_inline]] inline void conflict_search(std::vector<Index>& cells,
+                                                   std::vector<Index>& facets,
+                                                   std::vector<Index>& scratch, std::size_t nq,
+                                                   const Index* const cnb, const Index* const cvx,
+                                                   std::uint8_t* const cmk, Test&& test) {
+  constexpr std::uint8_t CONFLICT = 1, TESTED = 2;  // Triangulation3::MARK_* (static_assert'ed)
+  std::size_t lo = 0;
+  while (lo < nq) {
+    const std::size_t hi = nq;
+    if (scratch.size() < 4 * (hi - lo)) scratch.resize(std::max<std::size_t>(4 * (hi - lo), 256));
+    Index* const cand = scratch.data();
+    const Index* cq = cells.data();
+    std::size_t nc = 0;
+    for (std::size_t i = lo; i < hi; ++i) {  // (a)
+      const Index* const cn = cnb + 4 * std::size_t(cq[i]);
+#pragma GCC unroll 4
+      for (int k = 0; k < 4; ++k) {
+        const Index n = cn[k] >> 2;
+        const std::uint8_t m = cmk[n];
+        const bool fresh = !(m & (CONFLICT | TESTED));
+        cand[nc] = n;
+        nc += std::size_t(fresh);
+        cmk[n] = std::uint8_t(m | (fresh ? TESTED : 0));
+        __builtin_prefetch(&cvx[4 * std::size_t(n)]);
+      }
+    }
+    if (cells.size() < nq + nc) cells.resize(std::max(nq + nc, 2 * cells.size()));
+    Index* const cw = cells.data();
+    for (std::size_t j = 0; j < nc; ++j) {  // (c)
+      const Index n = cand[j];
+      const bool conflict = test(n, cvx + 4 * std::size_t(n));
+      cmk[n] = std::uint8_t(cmk[n] ^ (conflict ? (CONFLICT | TESTED) : 0));
+      __builtin_prefetch(&cnb[4 * std::size_t(n)]);
+      cw[nq] = n;
+      nq += std::size_t(conflict);
+    }
+    lo = hi;
+  }
+  cells.resize(nq);
+  if (facets.size() < 4 * nq) facets.resize(4 * nq);
+  Index* const bq = facets.data();
+  const Index* const cq = cells.data();
+  std::size_t nbf = 0;
+  for (std::size_t i = 0; i < nq; ++i) {
+    const Index c = cq[i];
+    const Index* const cn = cnb + 4 * std::size_t(c);
+#pragma GCC unroll 4
+    for (int k = 0; k < 4; ++k) {
+      bq[nbf] = 4 * c + Index(k);
+      nbf += std::size_t(!(cmk[cn[k] >> 2] & CONFLICT));
+    }
+  }
+  facets.resize(nbf);
+}
