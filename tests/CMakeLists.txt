@@ -18,9 +18,10 @@ tessera_add_layer_tests(delaunay "tessera_delaunay;tessera_io" "unit;delaunay")
 tessera_add_layer_tests(oracles "tessera_oracles;tessera_io" "unit;oracles")
 tessera_add_layer_tests(refine "tessera_refine;tessera_io" "unit;refine")
 tessera_add_layer_tests(optimize "tessera_optimize;tessera_io" "unit;optimize")
-# Triangulation3's batch conflict search runs an AVX2 copy when the CPU has it; the SSE2 copy
-# (the fallback) runs the same tests with TESSERA_DISABLE_AVX2 set.
-foreach(t delaunay_triangulation3 delaunay_triangulation3_regular)
+# The batch conflict searches of Triangulation3 and Triangulation4 run AVX2 copies when the CPU
+# has it; the SSE2 copies (the fallback) run the same tests with TESSERA_DISABLE_AVX2 set.
+foreach(t delaunay_triangulation3 delaunay_triangulation3_regular delaunay_triangulation4
+          delaunay_triangulation4_lanes)
   add_test(NAME ${t}_sse2 COMMAND ${t})
   set_tests_properties(${t}_sse2 PROPERTIES ENVIRONMENT TESSERA_DISABLE_AVX2=1
                        LABELS "unit;delaunay" TIMEOUT 600)

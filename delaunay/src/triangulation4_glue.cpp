@@ -13,9 +13,9 @@
 /// +-(v, T) with T's vertices in ascending order of their local ids (s0 < s1 < s2), the two new
 /// cells on the same T get opposite signs, so a triangle of sign + can be entered at (s0, s1, s2)
 /// and one of sign - at (s0, s2, s1), and each finds its neighbour at the other entry. The
-/// boundary vertices get small local ids first (two passes, as in Triangulation3's star: no
-/// store-to-load chain). Every entry read was written by the same insertion: no clearing, no
-/// search, no data-dependent branch.
+/// boundary vertices get small local ids first (one pass over the occurrences, against stamped
+/// per-vertex tags; the first occurrence of a vertex, about one in sixteen, is the only branch).
+/// Every entry read was written by the same insertion: no clearing, no search.
 /// - Up to kCubeMax boundary vertices (about 99 cavities in 100 on uniform points): one table of
 ///   all oriented triangles of local ids (L1-resident for typical sizes).
 /// - Up to kDenseMax: the triangles are bucketed by s0 (counting sort) and each bucket uses an
@@ -24,6 +24,7 @@
 ///   turn around T through the conflict region (the cells around a triangle of a 4-manifold form
 ///   a cycle) until the other boundary facet holding T.
 
+#include <algorithm>
 #include <cstdint>
 
 #include "tessera/common/error.h"
@@ -38,9 +39,8 @@ constexpr int kOthers[5][4] = {
     {1, 2, 3, 4}, {0, 2, 3, 4}, {0, 1, 3, 4}, {0, 1, 2, 4}, {0, 1, 2, 3}};
 
 /// Largest number of boundary vertices matched with the table of all oriented triangles
-/// (2 C(64, 3) 16-bit entries: 163 KiB, 28 KiB for a typical 36; such a cavity has at most
-/// E - V <= C(64, 2) - 64 = 1952 boundary facets, T = E - V on a triangulated 3-sphere, so its
-/// 4 T triangle numbers fit in 16 bits).
+/// (2 C(64, 3) 32-bit entries, each the neighbour reference itself: 326 KiB, 56 KiB for a typical
+/// 36; only the entries of the cavity's own triangles are touched).
 constexpr std::size_t kCubeMax = 64;
 
 /// Binomials C(k, 2) and C(k, 3), k <= kCubeMax: the rank of a sorted triple s0 < s1 < s2 among
@@ -55,6 +55,25 @@ struct Binomials {
   }
 };
 constexpr Binomials kBinom;
+
+/// kPermParity[q0 + 4 q1 + 16 q2]: parity of the permutation (q0 q1 q2 q3) of 0..3 (q3 is the
+/// missing one), i.e. of its inversions.
+struct PermParity {
+  unsigned char v[64];
+  constexpr PermParity() : v() {
+    for (int k = 0; k < 64; ++k) {
+      const int q[3] = {k & 3, (k >> 2) & 3, (k >> 4) & 3};
+      const int q3 = 6 - q[0] - q[1] - q[2];
+      const int a[4] = {q[0], q[1], q[2], q3};
+      int inv = 0;
+      for (int x = 0; x < 4; ++x)
+        for (int y = x + 1; y < 4; ++y) inv += a[x] > a[y];
+      v[k] = static_cast<unsigned char>(inv & 1);
+    }
+  }
+  constexpr unsigned operator[](Index k) const { return v[k]; }
+};
+constexpr PermParity kPermParity;
 
 /// Largest number of boundary vertices matched with bucketed nl x nl matrices (nl^2 < 2^16:
 /// 16-bit matrix keys).
@@ -109,49 +128,46 @@ inline Index facet_of_slot(Index s) { return s - 5 * (s / 10) - 5; }
 void Triangulation4::glue_new_cells() {
   const std::size_t nb = num_boundary_;
   const std::size_t nocc = 4 * nb;
-  if (glue_scratch_.size() < 4 * nocc + 1) glue_scratch_.resize(4 * nocc + 1);
+  if (glue_scratch_.size() < 2 * nocc) glue_scratch_.resize(2 * nocc);
   if (vertex_tag_.size() < pts_.size() + 1) vertex_tag_.resize(pts_.size() + 1, NONE);
   Index* const cells = cells_.data();
   const Index* const bq = boundary_.data();
   const Index* const ids = created_.data();
 
   // (1) Local ids of the boundary vertices. Occurrence o = 4i + r is vertex kOthers[f][r] of new
-  // cell i. Pass A (backwards, stores only; it also lists the occurrences) leaves in vertex_tag_
-  // the first occurrence of each vertex; pass B reads it back: o is the first occurrence iff it
-  // reads itself and takes the next local id, later ones copy it. The infinite vertex uses the
-  // extra last tag slot.
-  Index* const occ = glue_scratch_.data();  // [0, nocc): tag slot of occurrence o
-  Index* const lid = occ + nocc;            // [nocc, 2 nocc): local id of occurrence o
-  Index* const cid = occ + 2 * nocc;        // [2 nocc, 3 nocc): next local id at occurrence o
-  Index* const first = occ + 3 * nocc;      // [3 nocc, 4 nocc]: first occurrence of a local id
+  // cell i; its vertex gets the next local id at its first occurrence. vertex_tag_ holds
+  // tag_base_ + local id for the vertices seen in this insertion; anything below tag_base_ (or
+  // NONE) is from earlier ones (the bases only grow: each insertion moves past its ids). The
+  // infinite vertex uses the extra last tag slot. The first occurrences (about one in sixteen)
+  // take the only branch, which also links the vertex to that new cell.
+  Index* const lid = glue_scratch_.data() + nocc;  // [nocc, 2 nocc): local id of occurrence o
+  if (tag_base_ >= 0x7fffffffu - Index(nocc)) {
+    std::fill(vertex_tag_.begin(), vertex_tag_.end(), 0);
+    tag_base_ = 1;
+  }
+  const Index tb = tag_base_;
   Index* const vt = vertex_tag_.data();
+  Index* const vcell = vertex_cell_.data();
   const Index inf_slot = Index(pts_.size());
-  for (std::size_t i = nb; i-- > 0;) {
+  Index nl = 0;
+  for (std::size_t i = 0; i < nb; ++i) {
     const Index* p = cells + 10 * std::size_t(ids[i]);
     const int* o4 = kOthers[facet_index4(bq[i])];
-    for (int r = 4; r-- > 0;) {
+    for (int r = 0; r < 4; ++r) {
       const Index u = p[o4[r]];
       const Index t = u == INFINITE_VERTEX4 ? inf_slot : u;
-      occ[4 * i + std::size_t(r)] = t;
-      vt[t] = Index(4 * i + std::size_t(r));
+      Index l = vt[t] - tb;
+      if (l >= nl) [[unlikely]] {
+        l = nl++;
+        vt[t] = tb + l;
+        // Every boundary vertex lies in the new cell of its first occurrence.
+        if (t == inf_slot) infinite_cell_ = ids[i];
+        else vcell[t] = ids[i];
+      }
+      lid[4 * i + std::size_t(r)] = l;
     }
   }
-  Index nl = 0;
-  for (std::size_t o = 0; o < nocc; ++o) {
-    const Index r = vt[occ[o]];
-    cid[o] = nl;
-    first[nl] = Index(o);
-    nl += Index(r == Index(o));
-    lid[o] = cid[r];
-  }
-  // Every boundary vertex lies in the new cell of its first occurrence (the infinite vertex's
-  // slot is the extra last entry of vertex_tag_, not a vertex).
-  Index* const vcell = vertex_cell_.data();
-  for (Index k = 0; k < nl; ++k) {
-    const Index o = first[k];
-    if (occ[o] == inf_slot) infinite_cell_ = ids[o / 4];
-    else vcell[occ[o]] = ids[o / 4];
-  }
+  tag_base_ = tb + nl;
   if (nl <= kCubeMax) glue_by_cube(nl);
   else if (nl <= kDenseMax) glue_by_buckets(nl);
   else glue_by_walks();
@@ -160,8 +176,8 @@ void Triangulation4::glue_new_cells() {
 void Triangulation4::glue_by_cube(Index nl) {
   const std::size_t nb = num_boundary_;
   const std::size_t nops = 4 * nb;
-  // Entry 2 rank(s0, s1, s2) + sign of every oriented triangle; the entries are triangle numbers
-  // o = 4 i + r (16 bits, see kCubeMax).
+  // Entry 2 rank(s0, s1, s2) + sign of every oriented triangle: the neighbour reference of the
+  // new cell's facet through v and that triangle.
   const std::size_t size = 2 * std::size_t(kBinom.c3[nl]);
   if (glue_cube_.size() < size) glue_cube_.resize(size);
   if (glue_bucket_.size() < 2 * nops) glue_bucket_.resize(2 * nops);
@@ -169,25 +185,47 @@ void Triangulation4::glue_by_cube(Index nl) {
   const Index* const bq = boundary_.data();
   const Index* const ids = created_.data();
   const Index* const lid = glue_scratch_.data() + nops;
-  std::uint16_t* const tab = glue_cube_.data();
-  Index* const slot = glue_bucket_.data();  // [0, nops): own slot; [nops, 2 nops): own entry
-  Index* const entry = slot + nops;
+  Index* const tab = glue_cube_.data();
+  Index* const slot = glue_bucket_.data();  // [0, nops): own slot
+  Index* const entry = slot + nops;         // [nops, 2 nops): own entry
   for (std::size_t i = 0; i < nb; ++i) {
+    // The four local ids sorted (a < b < c < d, each with its position q among the four in the
+    // low bits); the triangle without the r-th smallest is then sorted as it stands, and its
+    // rank is C(s2, 3) + C(s1, 2) + s0. Sign: see cell_ridges().
     const int f = facet_index4(bq[i]);
-    const Index base = 10 * ids[i] + 5;
-    Ridge rd[4];
-    cell_ridges(lid + 4 * i, f, rd);
+    const Index* l = lid + 4 * i;
+    Index t[4] = {4 * l[0], 4 * l[1] + 1, 4 * l[2] + 2, 4 * l[3] + 3};
+    auto cswap = [](Index& x, Index& y) {
+      const Index lo = x < y ? x : y, hi = x < y ? y : x;
+      x = lo;
+      y = hi;
+    };
+    cswap(t[0], t[1]);
+    cswap(t[2], t[3]);
+    cswap(t[0], t[2]);
+    cswap(t[1], t[3]);
+    cswap(t[1], t[2]);
+    // Parity of the four's inversions = parity of the permutation of positions (q0 q1 q2 q3).
+    const Index q0 = t[0] & 3u, q1 = t[1] & 3u, q2 = t[2] & 3u, q3 = t[3] & 3u;
+    const unsigned odd0 = (1u + unsigned(f) + kPermParity[q0 | (q1 << 2) | (q2 << 4)]) & 1u;
+    const Index sa = t[0] >> 2, sb = t[1] >> 2, sc = t[2] >> 2, sd = t[3] >> 2;
+    const Index c3d = kBinom.c3[sd], c2c = kBinom.c2[sc], c2b = kBinom.c2[sb];
+    const Index rank[4] = {c3d + c2c + sb, c3d + c2c + sa, c3d + c2b + sa,
+                           kBinom.c3[sc] + c2b + sa};
+    const Index base = 10 * ids[i] + 5, fbase = 5 * ids[i];
+    const Index qs[4] = {q0, q1, q2, q3};
+    const int* o4 = kOthers[f];
     for (int r = 0; r < 4; ++r) {
-      const Index e = 2 * (kBinom.c3[rd[r].s2] + kBinom.c2[rd[r].s1] + rd[r].s0) + rd[r].odd;
+      const Index j = Index(o4[qs[r]]);
+      const Index e = 2 * rank[r] + (odd0 ^ (unsigned(r) & 1u));
       const std::size_t o = 4 * i + std::size_t(r);
-      tab[e] = std::uint16_t(o);
-      slot[o] = base + Index(rd[r].j);
+      tab[e] = fbase + j;
+      slot[o] = base + j;
       entry[o] = e;
     }
   }
   // The neighbour's triangle has the opposite sign: the entry next to this one.
-  for (std::size_t o = 0; o < nops; ++o)
-    cells[slot[o]] = facet_of_slot(slot[tab[entry[o] ^ 1u]]);
+  for (std::size_t o = 0; o < nops; ++o) cells[slot[o]] = tab[entry[o] ^ 1u];
 }
 
 void Triangulation4::glue_by_buckets(Index nl) {

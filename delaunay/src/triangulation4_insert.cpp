@@ -10,12 +10,14 @@
 #include <atomic>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 
 #include "tessera/common/error.h"
 #include "tessera/delaunay/triangulation4.h"
 #include "tessera/kernel/predicate_stats.h"
 #include "tessera/kernel/predicates.h"
 #include "triangulation4_filters.h"
+#include "triangulation4_lanes.h"
 
 namespace tessera::delaunay {
 
@@ -24,6 +26,12 @@ namespace {
 /// The neighbours of queue entries up to this far ahead of the current one are prefetched: a
 /// just-queued cell's own neighbour links may still be in flight, reading them at once stalls.
 constexpr std::size_t kLinkLead = 4;
+
+/// Marks of the conflict search (mark_): 0 not seen, 4 test pending, 5 conflict, 6 tested
+/// outside. Per mark: is the cell new (to be tested), does the facet towards it wait for the end
+/// (pending or outside: a boundary facet iff outside).
+constexpr std::size_t kIsNew[8] = {1, 0, 0, 0, 0, 0, 0, 0};
+constexpr std::size_t kWaits[8] = {0, 0, 0, 0, 1, 0, 1, 0};
 
 /// Adds the conflict tests decided by the static stage to the kernel's call counters (one
 /// thread-local update per insertion instead of one per call).
@@ -124,104 +132,117 @@ void Triangulation4::insert_vertex(Index v, Index hint_cell) {
 }
 
 void Triangulation4::find_conflicts(Index c0, Index v) {
-  // conflict_ doubles as the work queue (breadth first: cells are appended as they are found).
-  // Both arrays are raw buffers here, kept with room for the five facets of the next cell: a
-  // tested neighbour is written to both and at most one count advances, so the unpredictable
-  // in/out answer costs no branch of its own. The loop waits on the neighbours' vertex and mark
-  // slots (and their points): the neighbours of the cells queued next are requested a few
-  // entries ahead of their turn.
+  // conflict_ doubles as the work queue (breadth first). The untested neighbours of the queued
+  // cells are collected (mark 4, "pending") until at least kBatch of them wait, then their
+  // determinants are evaluated together (triangulation4_lanes.h: several cells per vector
+  // operation) and their answers applied: conflict cells (mark 5) join the queue, the others are
+  // outside (mark 6) behind a boundary facet. A facet towards a cell found pending or outside
+  // when its cell is scanned is kept aside and sorted out at the end, when every mark is final.
+  // Every cell next to the region is tested once, as before. The arrays are
+  // raw buffers, kept with room for the worst case of each step, and the in/out answers advance
+  // counts without a branch of their own. The loop waits on the neighbours' vertex and mark slots
+  // (and their points): the neighbours of the cells queued next are requested a few entries
+  // ahead of their turn.
+  static const detail::SphereDets4 sphere_dets = detail::pick_sphere_dets4();
+  static const detail::PowerDets4 power_dets = detail::pick_power_dets4();
+  constexpr std::size_t kBatch = 8;
   auto room = [](std::vector<Index>& a, std::size_t need) {
     if (a.size() < need) a.resize(std::max<std::size_t>(2 * a.size(), need + 64));
   };
-  room(conflict_, 6);
-  room(boundary_, 6);
   const Index* const cells = cells_.data();
   std::uint8_t* const mk = mark_.data();
-  const Point4* const pts = pts_.data();
+  static_assert(sizeof(Point4) == 4 * sizeof(double), "Point4: four packed doubles");
+  const double* const pts4 = reinterpret_cast<const double*>(pts_.data());
   const Point4 q = pts_[v];
   const bool plain = !options_.weighted;
   const bool power = options_.weighted && replaced_ == NONE;
   const double* const wts = wts_.data();
-  const WeightedPoint4 qw{q, options_.weighted ? wts_[v] : 0.0};
+  const double wq = options_.weighted ? wts_[v] : 0.0;
   const double seps = static_eps_;
-  std::uint64_t fast = 0;  // calls decided by the static stage (counted for the kernel's stats)
+  std::uint64_t tested = 0, slow = 0;  // tests; those the static stage left to in_conflict()
+  room(conflict_, kBatch + 8);
   conflict_[0] = c0;
-  mk[c0] = 1;
-  std::size_t nq = 1, nbf = 0, pf = 0;
-  for (std::size_t i = 0; i < nq; ++i) {
-    room(conflict_, nq + 6);
-    room(boundary_, nbf + 11);
+  mk[c0] = 5;
+  Index pn[kBatch + 4], pfc[kBatch + 4];  // pending cells and the facets they were seen through
+  Index nring[5 * 8];  // neighbours of queue entry k at 5 (k mod 8), decoded by the prefetch
+  double det[kBatch + 4];
+  std::size_t nq = 1, nbf = 0, nd = 0, pf = 0, i = 0;
+  for (;;) {
+    // Room for this round: at most 5 facets per queued cell, the queue grows by < kBatch + 4.
+    room(conflict_, nq + kBatch + 8);
+    room(boundary_, nbf + kBatch + 8);
+    room(deferred_, nd + 5 * (nq - i) + 8);
     Index* const cq = conflict_.data();
     Index* const bq = boundary_.data();
-    for (; pf < nq && pf <= i + kLinkLead; ++pf) {
-      const Index* pv = cells + 10 * std::size_t(cq[pf]);
-      for (int f = 0; f < 5; ++f) {
-        const std::size_t n = facet_cell4(pv[5 + f]);
-        __builtin_prefetch(cells + 10 * n);
-        __builtin_prefetch(cells + 10 * n + 9);
-        __builtin_prefetch(mk + n);
-      }
-    }
-    const Index c = cq[i];
-    const Index* cv = cells + 10 * std::size_t(c);
-    // Phase A (no branch): the untested neighbours are gathered, the facets towards cells
-    // already tested outside are boundary facets. Phase B tests the gathered ones. (The five
-    // neighbours of a cell are distinct cells.)
-    Index todo[5];
-    int todo_f[5];
-    int nt = 0;
-    for (int f = 0; f < 5; ++f) {
-      const Index n = facet_cell4(cv[5 + f]);
-      const std::uint8_t m = mk[n];
-      todo[nt] = n;
-      todo_f[nt] = f;
-      nt += int(m == 0);
-      bq[nbf] = encode_facet4(c, f);
-      nbf += std::size_t(m == 2);
-    }
-    for (int t = 0; t < nt; ++t) {
-      const Index n = todo[t];
-      bool conflict;
-      {
-        const Index* nv = cells + 10 * std::size_t(n);
-        // Finite vertex ids are below 2^31 (the in-line tests' fast path; INFINITE_VERTEX4 and
-        // any larger id take in_conflict(), which handles every case).
-        const bool small_ids = ((nv[0] | nv[1] | nv[2] | nv[3] | nv[4]) >> 31) == 0;
-        if (plain && small_ids) [[likely]] {
-          // Static stage first (triangulation4_filters.h), in_conflict() (the kernel's
-          // predicate, out of line) otherwise.
-          const double det = kernel::filter::insphere4_value(pts[nv[0]], pts[nv[1]], pts[nv[2]],
-                                                             pts[nv[3]], pts[nv[4]], q).det;
-          if (std::fabs(det) > seps) [[likely]] {
-            ++fast;
-            conflict = det > 0;
-          } else {
-            conflict = in_conflict(n, v);
-          }
-        } else if (power && small_ids) {
-          auto w = [&](Index u) { return WeightedPoint4{pts[u], wts[u]}; };
-          const double det = kernel::filter::power_test4_value(w(nv[0]), w(nv[1]), w(nv[2]),
-                                                               w(nv[3]), w(nv[4]), qw).det;
-          if (std::fabs(det) > seps) [[likely]] {
-            ++fast;
-            conflict = det > 0;
-          } else {
-            conflict = in_conflict(n, v);
-          }
-        } else {
-          conflict = in_conflict(n, v);
+    Index* const dq = deferred_.data();
+    std::size_t np = 0;
+    for (; i < nq && np < kBatch; ++i) {
+      for (; pf < nq && pf <= i + kLinkLead; ++pf) {
+        const Index* pv = cells + 10 * std::size_t(cq[pf]);
+        Index* ring = nring + 5 * (pf & 7);
+        for (int f = 0; f < 5; ++f) {
+          const std::size_t n = facet_cell4(pv[5 + f]);
+          ring[f] = Index(n);
+          __builtin_prefetch(cells + 10 * n);
+          __builtin_prefetch(cells + 10 * n + 9);
+          __builtin_prefetch(mk + n);
         }
       }
-      mk[n] = conflict ? 1 : 2;
+      // No branch: untested neighbours become pending; the facets towards cells tested outside
+      // or pending wait for the end (the five neighbours of a cell are distinct cells).
+      const Index c = cq[i];
+      const Index* ring = nring + 5 * (i & 7);
+      for (int f = 0; f < 5; ++f) {
+        const Index n = ring[f];
+        const std::uint8_t m = mk[n];
+        const Index e = encode_facet4(c, f);
+        pn[np] = n;
+        pfc[np] = e;
+        np += kIsNew[m];
+        dq[nd] = e;
+        nd += kWaits[m];
+        mk[n] = std::uint8_t(m | 4);
+      }
+    }
+    if (np == 0) break;  // then i == nq: the region is complete
+    if (plain) {
+      sphere_dets(cells, pts4, pn, np, q.c.data(), det);
+    } else if (power) {
+      power_dets(cells, pts4, wts, pn, np, q.c.data(), wq, det);
+    } else {
+      for (std::size_t t = 0; t < np; ++t) det[t] = __builtin_nan("");
+    }
+    for (std::size_t t = 0; t < np; ++t) {
+      const Index n = pn[t];
+      // Static stage first (triangulation4_filters.h); in_conflict() (the kernel's predicate,
+      // out of line) when it cannot decide, for cells with the infinite vertex (NaN) and while
+      // a lighter point at the same place is replaced (NaN).
+      bool conflict = det[t] > 0;
+      if (!(std::fabs(det[t]) > seps)) [[unlikely]] {
+        ++slow;
+        conflict = in_conflict(n, v);
+      }
+      mk[n] = std::uint8_t(6 - int(conflict));
       cq[nq] = n;
-      bq[nbf] = encode_facet4(c, todo_f[t]);
+      bq[nbf] = pfc[t];
       nq += std::size_t(conflict);
       nbf += std::size_t(!conflict);
     }
+    tested += np;
+  }
+  // The facets towards cells that were outside or pending when seen: boundary facets iff outside.
+  room(boundary_, nbf + nd + 1);
+  Index* const bq = boundary_.data();
+  const Index* const dq = deferred_.data();
+  for (std::size_t t = 0; t < nd; ++t) {
+    const Index e = dq[t];
+    const Index n = facet_cell4(cells[10 * std::size_t(facet_cell4(e)) + 5 + facet_index4(e)]);
+    bq[nbf] = e;
+    nbf += std::size_t(mk[n] == 6);
   }
   num_conflict_ = nq;
   num_boundary_ = nbf;
-  count_static_calls(fast, options_.weighted);
+  count_static_calls(tested - slow, options_.weighted);
 }
 
 void Triangulation4::star_conflicts(Index v) {
@@ -250,16 +271,17 @@ void Triangulation4::star_conflicts(Index v) {
     const int f = facet_index4(bq[i]);
     Index* p = cells + 10 * std::size_t(nc);
     const Index* cv = cells + 10 * std::size_t(c);
-    for (int k = 0; k < 5; ++k) p[k] = cv[k];
+    std::memcpy(p, cv, 5 * sizeof(Index));
     p[f] = v;
     const Index outer = cv[5 + f];
     p[5 + f] = outer;
     cells[10 * std::size_t(facet_cell4(outer)) + 5 + facet_index4(outer)] = encode_facet4(nc, f);
     mk[facet_cell4(outer)] = 0;  // every cell tested outside is behind some boundary facet
-    const bool inf = (p[0] == INFINITE_VERTEX4) | (p[1] == INFINITE_VERTEX4) |
-                     (p[2] == INFINITE_VERTEX4) | (p[3] == INFINITE_VERTEX4) |
-                     (p[4] == INFINITE_VERTEX4);
-    ninf += inf;
+    // The infinite vertex is the only number >= 2^31 in all but gigantic triangulations.
+    if ((p[0] | p[1] | p[2] | p[3] | p[4]) >> 31) [[unlikely]]
+      ninf += (p[0] == INFINITE_VERTEX4) | (p[1] == INFINITE_VERTEX4) |
+              (p[2] == INFINITE_VERTEX4) | (p[3] == INFINITE_VERTEX4) |
+              (p[4] == INFINITE_VERTEX4);
   }
   // The boundary vertices' incident cells are set by glue_new_cells() (once per vertex).
   vertex_cell_[v] = created_[0];

@@ -250,7 +250,7 @@ class Triangulation4 {
   std::vector<Index> ext_of_;           // public vertex id
   std::vector<Index> int_of_;           // per public vertex id: internal number
   std::vector<Index> cells_;            // 10 per cell (anatomy4.h)
-  std::vector<std::uint8_t> mark_;      // per cell scratch: 0 unknown, 1 conflict, 2 tested outside
+  std::vector<std::uint8_t> mark_;      // per cell scratch: 0, 4 pending, 5 conflict, 6 outside
   std::vector<Index> free_cells_;       // free cell slots (a stack)
   Index infinite_cell_ = NONE;
   Index last_cell_ = NONE;
@@ -271,6 +271,7 @@ class Triangulation4 {
   std::vector<Index> conflict_;  // conflict cells, in the order found (also the search queue)
   std::vector<Index> boundary_;  // boundary facets 5 * conflict cell + facet, outside behind
   std::vector<Index> created_;   // new cell of boundary_[i]
+  std::vector<Index> deferred_;  // facets towards cells found pending or outside when seen
   std::size_t num_conflict_ = 0, num_boundary_ = 0;  // used lengths of conflict_, boundary_
   std::vector<Index> removed_vertices_;
   /// One oriented ridge triangle of the cavity boundary (triangulation4_glue.cpp).
@@ -280,12 +281,13 @@ class Triangulation4 {
     std::uint16_t mirror;  // matrix entry of the opposite orientation (the neighbour's key)
   };
   std::vector<Index> vertex_tag_;     // per vertex (+1 for infinity): scratch of the gluing
-  std::vector<Index> glue_scratch_;   // occurrences and local ids of the boundary vertices
+  Index tag_base_ = 0;                // vertex_tag_ entries below it are stale
+  std::vector<Index> glue_scratch_;   // local ids of the boundary vertices' occurrences
   std::vector<GlueOp> glue_ops_;      // triangles, then bucketed by smallest local id
   std::vector<Index> glue_bucket_;    // per triangle: bucket, or own slot and mirror entry
   std::vector<Index> glue_count_;     // bucket bounds
   std::vector<Index> glue_matrix_;    // nl x nl matrix (nl = boundary vertices)
-  std::vector<std::uint16_t> glue_cube_;  // table of all oriented triangles: triangle numbers
+  std::vector<Index> glue_cube_;      // table of all oriented triangles: neighbour references
   std::vector<std::uint32_t> vertex_stamp_;  // weighted: which vertices survive an insertion
   std::uint32_t vstamp_ = 0;
 };

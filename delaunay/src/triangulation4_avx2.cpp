@@ -1,0 +1,60 @@
+// SPDX-License-Identifier: MIT
+/// \file
+/// Triangulation4's batched conflict determinants (triangulation4_lanes.h) with AVX2: two cells
+/// per 256-bit operation, one per 128-bit lane. Built with -mavx2 -mno-fma
+/// (delaunay/CMakeLists.txt) and called only when the CPU has AVX2; every operation below acts
+/// on each 128-bit lane on its own (vunpcklpd, vunpckhpd, vpermilpd, vhaddpd are in-lane), so
+/// each lane runs the kernel's SSE2 sequence. Nothing here is inline code shared with other files
+/// (the vector type has internal linkage; no C++ library code is used).
+
+#include "triangulation4_lanes.h"
+
+#if defined(__AVX2__)
+#include <immintrin.h>
+
+namespace tessera::delaunay::detail {
+
+namespace {
+
+struct V4 {
+  static constexpr int K = 2;
+  __m256d v;
+  static V4 load(const double* const p[2]) {
+    return {_mm256_loadu2_m128d(p[1], p[0])};  // (p0[0], p0[1] | p1[0], p1[1])
+  }
+  static V4 dup(const double* p) {
+    const __m128d x = _mm_loadu_pd(p);
+    return {_mm256_set_m128d(x, x)};
+  }
+  static V4 pairs(const double* a, const double* b) {
+    return {_mm256_set_pd(b[1], a[1], b[0], a[0])};
+  }
+  static V4 pairs1(double a) { return {_mm256_set1_pd(a)}; }
+  static V4 lo(V4 a, V4 b) { return {_mm256_unpacklo_pd(a.v, b.v)}; }
+  static V4 hi(V4 a, V4 b) { return {_mm256_unpackhi_pd(a.v, b.v)}; }
+  static V4 swap(V4 a) { return {_mm256_permute_pd(a.v, 5)}; }
+  static V4 hadd(V4 a, V4 b) { return {_mm256_hadd_pd(a.v, b.v)}; }
+  static void store_lo(V4 a, double* out) {
+    _mm_storel_pd(out, _mm256_castpd256_pd128(a.v));
+    _mm_storel_pd(out + 1, _mm256_extractf128_pd(a.v, 1));
+  }
+  friend V4 operator+(V4 a, V4 b) { return {_mm256_add_pd(a.v, b.v)}; }
+  friend V4 operator-(V4 a, V4 b) { return {_mm256_sub_pd(a.v, b.v)}; }
+  friend V4 operator*(V4 a, V4 b) { return {_mm256_mul_pd(a.v, b.v)}; }
+};
+
+}  // namespace
+
+void sphere4_dets_avx2(const Index* cells, const double* pts, const Index* ns, std::size_t k,
+                       const double* q, double* det) {
+  lanes::dets<V4, false>(cells, pts, nullptr, ns, k, q, 0.0, det);
+}
+
+void power4_dets_avx2(const Index* cells, const double* pts, const double* wts, const Index* ns,
+                      std::size_t k, const double* q, double wq, double* det) {
+  lanes::dets<V4, true>(cells, pts, wts, ns, k, q, wq, det);
+}
+
+}  // namespace tessera::delaunay::detail
+
+#endif  // __AVX2__

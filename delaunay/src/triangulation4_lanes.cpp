@@ -1,0 +1,77 @@
+// SPDX-License-Identifier: MIT
+/// \file
+/// Triangulation4's batched conflict determinants: the baseline (SSE2, the kernel's own
+/// insphere4_value / power_test4_value, one cell at a time) and the run-time choice among the
+/// evaluators of triangulation4_lanes.h.
+
+#include <cstdlib>
+
+#include "tessera/kernel/predicates_filter.h"
+#include "triangulation4_lanes.h"
+
+namespace tessera::delaunay::detail {
+
+void sphere4_dets_sse2(const Index* cells, const double* pts, const Index* ns, std::size_t k,
+                       const double* q, double* det) {
+  const Point4* const p = reinterpret_cast<const Point4*>(pts);
+  const Point4& qp = *reinterpret_cast<const Point4*>(q);
+  for (std::size_t j = 0; j < k; ++j) {
+    Index id[5];
+    const bool bad = lanes::cell_ids(cells, ns[j], id);
+    const double d = kernel::filter::insphere4_value(p[id[0]], p[id[1]], p[id[2]], p[id[3]],
+                                                     p[id[4]], qp).det;
+    det[j] = bad ? __builtin_nan("") : d;
+  }
+}
+
+void power4_dets_sse2(const Index* cells, const double* pts, const double* wts, const Index* ns,
+                      std::size_t k, const double* q, double wq, double* det) {
+  const Point4* const p = reinterpret_cast<const Point4*>(pts);
+  const WeightedPoint4 qw{*reinterpret_cast<const Point4*>(q), wq};
+  for (std::size_t j = 0; j < k; ++j) {
+    Index id[5];
+    const bool bad = lanes::cell_ids(cells, ns[j], id);
+    auto w = [&](Index u) { return WeightedPoint4{p[u], wts[u]}; };
+    const double d =
+        kernel::filter::power_test4_value(w(id[0]), w(id[1]), w(id[2]), w(id[3]), w(id[4]), qw)
+            .det;
+    det[j] = bad ? __builtin_nan("") : d;
+  }
+}
+
+namespace {
+
+/// 0 sse2, 1 avx2: the widest this build and CPU have, unless TESSERA_DISABLE_AVX2 is set.
+int simd_level() {
+  int level = 0;
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_cpu_init();
+#if defined(TESSERA_T4_AVX2)
+  if (__builtin_cpu_supports("avx2")) level = 1;
+#endif
+#endif
+  if (std::getenv("TESSERA_DISABLE_AVX2") != nullptr) level = 0;  // as Triangulation3's search
+  return level;
+}
+
+}  // namespace
+
+SphereDets4 pick_sphere_dets4() {
+  switch (simd_level()) {
+#if defined(TESSERA_T4_AVX2)
+    case 1: return sphere4_dets_avx2;
+#endif
+    default: return sphere4_dets_sse2;
+  }
+}
+
+PowerDets4 pick_power_dets4() {
+  switch (simd_level()) {
+#if defined(TESSERA_T4_AVX2)
+    case 1: return power4_dets_avx2;
+#endif
+    default: return power4_dets_sse2;
+  }
+}
+
+}  // namespace tessera::delaunay::detail
