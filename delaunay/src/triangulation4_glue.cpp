@@ -86,6 +86,25 @@ struct Ridge {
   unsigned odd;  // 1: sign -
 };
 
+/// The four local ids l[0..3] tagged with their positions (4 l[q] + q) and sorted (a 5-comparator
+/// network, no branch): t[r] & 3 is the position of the r-th smallest.
+inline void sort_tagged4(const Index* l, Index t[4]) {
+  t[0] = 4 * l[0];
+  t[1] = 4 * l[1] + 1;
+  t[2] = 4 * l[2] + 2;
+  t[3] = 4 * l[3] + 3;
+  auto cswap = [](Index& a, Index& b) {
+    const Index lo = a < b ? a : b, hi = a < b ? b : a;
+    a = lo;
+    b = hi;
+  };
+  cswap(t[0], t[1]);
+  cswap(t[2], t[3]);
+  cswap(t[0], t[2]);
+  cswap(t[1], t[3]);
+  cswap(t[1], t[2]);
+}
+
 /// The four ridge triangles of the new cell whose boundary vertices (positions kOthers[f], in
 /// cell order) have local ids l[0..3].
 ///
@@ -99,17 +118,8 @@ inline void cell_ridges(const Index* l, int f, Ridge out[4]) {
   const unsigned inv4 = unsigned(l[0] > l[1]) + unsigned(l[0] > l[2]) + unsigned(l[0] > l[3]) +
                         unsigned(l[1] > l[2]) + unsigned(l[1] > l[3]) + unsigned(l[2] > l[3]);
   const unsigned odd0 = (1u + unsigned(f) + inv4) & 1u;
-  Index t[4] = {4 * l[0], 4 * l[1] + 1, 4 * l[2] + 2, 4 * l[3] + 3};
-  auto cswap = [](Index& a, Index& b) {
-    const Index lo = a < b ? a : b, hi = a < b ? b : a;
-    a = lo;
-    b = hi;
-  };
-  cswap(t[0], t[1]);
-  cswap(t[2], t[3]);
-  cswap(t[0], t[2]);
-  cswap(t[1], t[3]);
-  cswap(t[1], t[2]);
+  Index t[4];
+  sort_tagged4(l, t);
   for (int r = 0; r < 4; ++r) {
     const int q = int(t[r] & 3u);
     out[r].j = q + (q >= f);
@@ -194,17 +204,8 @@ void Triangulation4::glue_by_cube(Index nl) {
     // rank is C(s2, 3) + C(s1, 2) + s0. Sign: see cell_ridges().
     const int f = facet_index4(bq[i]);
     const Index* l = lid + 4 * i;
-    Index t[4] = {4 * l[0], 4 * l[1] + 1, 4 * l[2] + 2, 4 * l[3] + 3};
-    auto cswap = [](Index& x, Index& y) {
-      const Index lo = x < y ? x : y, hi = x < y ? y : x;
-      x = lo;
-      y = hi;
-    };
-    cswap(t[0], t[1]);
-    cswap(t[2], t[3]);
-    cswap(t[0], t[2]);
-    cswap(t[1], t[3]);
-    cswap(t[1], t[2]);
+    Index t[4];
+    sort_tagged4(l, t);
     // Parity of the four's inversions = parity of the permutation of positions (q0 q1 q2 q3).
     const Index q0 = t[0] & 3u, q1 = t[1] & 3u, q2 = t[2] & 3u, q3 = t[3] & 3u;
     const unsigned odd0 = (1u + unsigned(f) + kPermParity[q0 | (q1 << 2) | (q2 << 4)]) & 1u;
