@@ -71,17 +71,17 @@ Index Triangulation4::start_cell(Index hint) const {
   return infinite_cell_;
 }
 
-Index Triangulation4::walk_inexact(const Point4& q, Index c) const {
-  // Bounded: rounding may make a floating-point walk cycle; the exact walk finishes the job.
-  const std::size_t limit = 64 + 4 * std::size_t(std::sqrt(double(num_cells_ + 1)));
+template <class Orient>
+Index Triangulation4::visibility_walk(const Point4& q, Index c, std::size_t limit,
+                                      Orient sign) const {
   Index from = NONE;
   for (std::size_t step = 0; step < limit; ++step) {
     const Index* cv = cell_ptr(c);
     const Point4* p[5];
     const int inf = cell_points(cv, pts_, q, p);
     if (inf >= 0) {
-      if (from != NONE) return c;  // entered an infinite cell: q (probably) outside the hull
-      if (orient4d_inexact(*p[0], *p[1], *p[2], *p[3], *p[4]) > 0) return c;
+      if (from != NONE) return c;  // crossed a hull facet that q sees: q is (probably) beyond it
+      if (sign(p) > 0) return c;
       from = c;
       c = facet_cell4(cv[5 + inf]);
       continue;
@@ -91,10 +91,10 @@ Index Triangulation4::walk_inexact(const Point4& q, Index c) const {
     for (int i = 0; i < 5; ++i) {
       const int f = (start + i) % 5;
       const Index nb = facet_cell4(cv[5 + f]);
-      if (nb == from) continue;
+      if (nb == from) continue;  // q is on this cell's side of the facet we crossed
       const Point4* keep = p[f];
       p[f] = &q;
-      const double o = orient4d_inexact(*p[0], *p[1], *p[2], *p[3], *p[4]);
+      const int o = sign(p);
       p[f] = keep;
       if (o < 0) {
         from = c;
@@ -108,40 +108,21 @@ Index Triangulation4::walk_inexact(const Point4& q, Index c) const {
   return c;
 }
 
+Index Triangulation4::walk_inexact(const Point4& q, Index c) const {
+  // Bounded: rounding may make a floating-point walk cycle; the exact walk finishes the job.
+  const std::size_t limit = 64 + 4 * std::size_t(std::sqrt(double(num_cells_ + 1)));
+  return visibility_walk(q, c, limit, [](const Point4* const* p) {
+    const double o = orient4d_inexact(*p[0], *p[1], *p[2], *p[3], *p[4]);
+    return int(o > 0) - int(o < 0);
+  });
+}
+
 Index Triangulation4::walk_exact(const Point4& q, Index c) const {
-  // Visibility walk with exact orient4d: it cannot loop in a Delaunay or regular triangulation
-  // (Edelsbrunner's acyclicity theorem), whatever visible facet is chosen.
-  Index from = NONE;
-  for (;;) {
-    const Index* cv = cell_ptr(c);
-    const Point4* p[5];
-    const int inf = cell_points(cv, pts_, q, p);
-    if (inf >= 0) {
-      if (from != NONE) return c;  // crossed a hull facet that q sees: q is beyond it
-      if (orient4d(*p[0], *p[1], *p[2], *p[3], *p[4]) == Sign::POSITIVE) return c;
-      from = c;
-      c = facet_cell4(cv[5 + inf]);
-      continue;
-    }
-    const int start = int(next_random(rng_) % 5);
-    bool moved = false;
-    for (int i = 0; i < 5; ++i) {
-      const int f = (start + i) % 5;
-      const Index nb = facet_cell4(cv[5 + f]);
-      if (nb == from) continue;  // q is strictly on this cell's side of the facet we crossed
-      const Point4* keep = p[f];
-      p[f] = &q;
-      const Sign o = orient4d(*p[0], *p[1], *p[2], *p[3], *p[4]);
-      p[f] = keep;
-      if (o == Sign::NEGATIVE) {
-        from = c;
-        c = nb;
-        moved = true;
-        break;
-      }
-    }
-    if (!moved) return c;
-  }
+  // Exact orient4d: the walk cannot loop in a Delaunay or regular triangulation (Edelsbrunner's
+  // acyclicity theorem), whatever visible facet is chosen, so it needs no bound.
+  return visibility_walk(q, c, SIZE_MAX, [](const Point4* const* p) {
+    return int(orient4d(*p[0], *p[1], *p[2], *p[3], *p[4]));
+  });
 }
 
 Index Triangulation4::locate(const Point4& p, Index hint_cell) const {

@@ -235,6 +235,10 @@ class Triangulation4 {
   void glue_by_cube(Index nl);
   void glue_by_buckets(Index nl);
   void glue_by_walks();
+  /// The visibility walk of walk_inexact / walk_exact from `start` towards q: `sign(p)` is the
+  /// orientation of the five points p[0..4] (-1, 0, 1); at most `limit` steps.
+  template <class Orient>
+  Index visibility_walk(const Point4& q, Index start, std::size_t limit, Orient sign) const;
   Index walk_inexact(const Point4& q, Index start) const;
   Index walk_exact(const Point4& q, Index start) const;
   bool in_conflict(Index c, Index q) const;
