@@ -99,12 +99,13 @@ TEST_CASE("optimizer: a two-label image keeps its interface and per-label volume
     const auto v0 = per_label(q0), v1 = per_label(q1);
     REQUIRE(v0.size() == 2);
     REQUIRE(v1.size() == 2);
-    // The interface moves with its vertices and local re-triangulations: on voxel faces (nearest)
-    // 0.16% of the inner ball at size 0.1; the trilinear interface is curved inside the voxels and
-    // ODT's moves change the inner ball by 0.39-0.44% (0.11% at size 0.05: it shrinks like h^2,
-    // a discretization effect). The sanitizer stage's size 0.2 leaves the inner ball (radius 0.4)
-    // two elements across, where one flip moves 1-2% of it.
-    const double tol = small_scale() ? 3e-2 : (tri ? 6e-3 : 2e-3);
+    // The interface moves with its vertices and local re-triangulations. Measured changes of the
+    // inner ball over five sizes 0.09..0.11: on voxel faces (nearest) 0.12-0.27%,
+    // with the trilinear interface, curved inside the voxels, 0.34-0.48% (0.11% at size 0.05: it
+    // shrinks like h^2, a discretization effect); the outer shell moves by < 0.1%. The
+    // tolerances are ~1.3-1.5x the largest of these. The sanitizer stage's size 0.2 leaves the
+    // inner ball (radius 0.4) two elements across, where one flip moves 1-2% of it.
+    const double tol = small_scale() ? 3e-2 : (tri ? 6e-3 : 4e-3);
     for (const auto& [l, vol] : v0) CHECK(std::abs(v1.at(l) - vol) < tol * vol);
     CHECK(rep.min_dihedral_after > rep.min_dihedral_before);
   }

@@ -3,6 +3,7 @@
 // surface rule, and the quality rules.
 #include "optimize_test_support.h"
 
+#include <map>
 #include <set>
 
 #include "tessera/optimize/relocation.h"
@@ -83,26 +84,59 @@ TEST_CASE("relocation: a refused move is undone exactly; the surface rule refuse
 }
 
 TEST_CASE("relocation: the improve rule refuses any move that does not raise the region minimum") {
+  // The region of a move is what it changed: the labelled cells that are gone or new (as vertex
+  // sets) and those incident to the moved vertex (same vertices, new shape). Computed here from
+  // the cells before and after, independently of the Relocator's bookkeeping.
   Fixture f("sphere", 0.15, false);
   optimize::Relocator r(*f.mc);
   const auto& dt = f.mc->triangulation();
-  int kept = 0, tried = 0;
+  auto shapes = [&] {
+    std::map<std::array<Index, 4>, double> m;  // labelled cell -> smallest dihedral angle
+    dt.for_each_finite_cell([&](Index c) {
+      if (f.mc->complex().label(c) == 0) return;
+      std::array<Index, 4> t{dt.vertex(c, 0), dt.vertex(c, 1), dt.vertex(c, 2), dt.vertex(c, 3)};
+      std::sort(t.begin(), t.end());  // the angles of the sorted tuple: independent of the cell
+      const auto a = optimize::dihedral_angles_deg(dt.point(t[0]), dt.point(t[1]), dt.point(t[2]),
+                                                   dt.point(t[3]));
+      m[t] = *std::min_element(a.begin(), a.end());
+    });
+    return m;
+  };
+  auto region_min = [](const auto& mine, const auto& other, Index v) {
+    double m = 180;
+    for (const auto& [t, angle] : mine)
+      if (!other.count(t) || std::find(t.begin(), t.end(), v) != t.end()) m = std::min(m, angle);
+    return m;
+  };
+  int kept = 0, tried = 0, wider = 0;
   for (Index v = 0; v < dt.vertex_capacity() && tried < 200; ++v) {
     if (!dt.is_vertex(v) || r.role(v) != optimize::VertexRole::Interior) continue;
     ++tried;
-    const double before = r.star_min_dihedral(v);
+    const auto cells0 = shapes();
+    const double star_before = r.star_min_dihedral(v);
     double after = 0;
     const Point3 p = dt.point(v);
     if (r.try_move(v, p + Point3{0.01, -0.007, 0.004}, {optimize::Acceptance::Mode::improve, 0}, &after)) {
       ++kept;
-      CHECK(after > before - 1e-12);
+      const auto cells1 = shapes();
+      const double region_before = region_min(cells0, cells1, v);
+      const double region_after = region_min(cells1, cells0, v);
+      CHECK(region_after > region_before);
+      CHECK(after == doctest::Approx(region_after).epsilon(1e-9));  // the Relocator's own region minimum
+      // A move can destroy cells beyond the star of v, so the region's old minimum may be
+      // below the star's (then a kept move may leave the star's minimum lower than before).
+      wider += region_before < star_before;
     } else {
       CHECK(dt.point(v) == p);
+      CHECK(shapes() == cells0);
     }
   }
   CHECK(tried == 200);
+  CHECK(kept > 0);
   CHECK(kept < tried);
   CHECK(dt.validate());
+  MESSAGE("improve rule: " << kept << " of " << tried << " moves kept, " << wider
+                           << " with a region wider than the star's minimum");
 }
 
 TEST_CASE("relocation: without surface flips the surface triangles stay identical") {

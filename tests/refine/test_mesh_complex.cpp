@@ -51,14 +51,16 @@ TEST_CASE("mesh_complex: moves report the surface change and moving back restore
     if (!dt.is_vertex(v) || mc.complex().vertex_kind(v) != refine::VertexKind::Surface) continue;
     const Point3 p = dt.point(v);
     ++moves;
-    REQUIRE(mc.move(v, 0.8 * p) == v);  // well inside: its facets must change
+    REQUIRE(mc.move(v, 0.8 * p) == v);  // well inside: its facets usually change
     // before + created == after + released, as multisets (a move in several steps releases
     // and creates the facets of its intermediate cells too).
-    std::multiset<std::array<Index, 3>> lhs = f0, rhs = facets(mc);
+    const auto f1 = facets(mc);
+    std::multiset<std::array<Index, 3>> lhs = f0, rhs = f1;
     for (const auto& k : mc.created_facets()) lhs.insert(k.v);
     for (const auto& k : mc.released_facets()) rhs.insert(k.v);
     CHECK(lhs == rhs);
-    CHECK(mc.surface_changed());
+    // The report says whether the restricted surface changed, as the facets say.
+    CHECK(mc.surface_changed() == (f1 != f0));
     changed += mc.surface_changed();
     CHECK(mc.destroyed_cells().size() == mc.destroyed_labels().size());
     CHECK(mc.destroyed_cells().size() == mc.destroyed_vertices().size());
@@ -67,7 +69,9 @@ TEST_CASE("mesh_complex: moves report the surface change and moving back restore
     CHECK(facets(mc) == f0);
   }
   CHECK(moves == 40);
-  CHECK(changed == 40);
+  // Pulled 0.2 (one element) inward, a vertex can keep all its restricted facets (their dual
+  // Voronoi edges still cross the sphere): it happens, rarely (1 of these 40 moves).
+  CHECK(changed >= 35);
   // Weights: a small weight on a vertex and back.
   const Index v = mc.far_vertices() + 3;
   mc.set_weight(v, 1e-4);
