@@ -2,47 +2,98 @@
 #include "tessera/delaunay/spatial_sort.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
-#include <numeric>
-#include <random>
 #include <utility>
 
 namespace tessera::delaunay {
 
 namespace {
-/// hilbert_key's body, in line, so that the batch loop below can give `bits` as a constant
-/// (fixed trip counts: the loops unroll and no loop exit is mispredicted).
+
+// ---- Hilbert index by a state table --------------------------------------------------------
+//
+// Hamilton's formulation of Butz's algorithm (C. H. Hamilton, "Compact Hilbert indices",
+// Dalhousie TR CS-2006-07, Algorithm 2): walking from the most significant bit down, the D bits
+// of the coordinates at one level (one per axis) are transformed by the current sub-cube's
+// orientation T_(e,d)(b) = (b xor e) rotated right by d + 1, the inverse Gray code of the result
+// is the next D-bit digit w of the index, and the orientation becomes
+// e <- e xor (entry(w) rotated left by d + 1), d <- d + dir(w) + 1 (mod D). The orientation
+// (e, d) takes 2^D * D values, so one level is one lookup in a table of (state, bits) ->
+// (digit, next state), computed at compile time from those formulas.
+
+constexpr unsigned rotate_right(unsigned b, int k, int D) {
+  k %= D;
+  const unsigned mask = (1u << D) - 1;
+  return k == 0 ? b : ((b >> k) | (b << (D - k))) & mask;
+}
+constexpr unsigned rotate_left(unsigned b, int k, int D) {
+  k %= D;
+  const unsigned mask = (1u << D) - 1;
+  return k == 0 ? b : ((b << k) | (b >> (D - k))) & mask;
+}
+constexpr unsigned gray(unsigned i) { return i ^ (i >> 1); }
+constexpr unsigned gray_inverse(unsigned g) {
+  unsigned i = g;
+  for (int s = 1; s < 32; s <<= 1) i ^= i >> s;
+  return i;
+}
+constexpr int trailing_ones(unsigned i) {
+  int c = 0;
+  while (i & 1u) {
+    ++c;
+    i >>= 1;
+  }
+  return c;
+}
+/// Entry corner of sub-cube w (Hamilton, Lemma 2.5).
+constexpr unsigned entry_of(unsigned w) { return w == 0 ? 0 : gray(2 * ((w - 1) / 2)); }
+/// Intra-sub-cube direction of sub-cube w (Hamilton, Lemma 2.8).
+constexpr int direction_of(unsigned w, int D) {
+  return w == 0 ? 0 : (w % 2 == 0 ? trailing_ones(w - 1) : trailing_ones(w)) % D;
+}
+
+/// table[(state << D) | bits] = (next_state << 2D) | (digit): `state` = e * D + d; the stored
+/// next state is pre-shifted by D so that it is the next lookup's base.
 template <int D>
-[[gnu::always_inline]] inline std::uint64_t hilbert_key_impl(const std::uint32_t (&q)[D],
-                                                           int bits) {
-  // Skilling's AxesToTranspose: turn axis coordinates into the "transposed" Hilbert index, then
-  // interleave its bits (most significant first) into one integer.
-  std::uint32_t x[D];
-  for (int i = 0; i < D; ++i) x[i] = q[i];
-  const std::uint32_t m = std::uint32_t(1) << (bits - 1);
-  // Branch-free (the tested bits are random: a branch per bit and axis would mispredict about
-  // half the time); computes exactly Skilling's
-  //   if (x[i] & qq) x[0] ^= p; else { t = (x[0] ^ x[i]) & p; x[0] ^= t; x[i] ^= t; }
-  // (for i == 0 the else branch is a no-op, t being 0).
-  for (std::uint32_t qq = m; qq > 1; qq >>= 1) {  // inverse undo
-    const std::uint32_t p = qq - 1;
-    for (int i = 0; i < D; ++i) {
-      const std::uint32_t set = 0u - std::uint32_t((x[i] & qq) != 0);  // all ones if bit set
-      const std::uint32_t t = (x[0] ^ x[i]) & p & ~set;
-      x[0] ^= (p & set) | t;
-      if (i != 0) x[i] ^= t;
+struct HilbertTable {
+  static constexpr int STATES = (1 << D) * D;
+  std::array<std::uint16_t, STATES << D> entry{};
+  constexpr HilbertTable() {
+    for (int s = 0; s < STATES; ++s) {
+      const unsigned e = unsigned(s / D);
+      const int d = s % D;
+      for (unsigned l = 0; l < (1u << D); ++l) {
+        const unsigned w = gray_inverse(rotate_right(l ^ e, d + 1, D));
+        const unsigned e2 = e ^ rotate_left(entry_of(w), d + 1, D);
+        const int d2 = (d + direction_of(w, D) + 1) % D;
+        const unsigned next = e2 * unsigned(D) + unsigned(d2);
+        entry[(std::size_t(s) << D) | l] = std::uint16_t(((next << D) << D) | w);
+      }
     }
   }
-  for (int i = 1; i < D; ++i) x[i] ^= x[i - 1];  // Gray encode
-  std::uint32_t t = 0;
-  for (std::uint32_t qq = m; qq > 1; qq >>= 1)
-    t ^= (qq - 1) & (0u - std::uint32_t((x[D - 1] & qq) != 0));
-  for (int i = 0; i < D; ++i) x[i] ^= t;
+};
+template <int D>
+constexpr HilbertTable<D> hilbert_table{};
+
+/// The Hilbert index of grid cell q on the order-`bits` curve (bits is a constant in the batch
+/// loop below: the level loop unrolls).
+template <int D>
+[[gnu::always_inline]] inline std::uint64_t hilbert_key_impl(const std::uint32_t (&q)[D],
+                                                             int bits) {
+  const auto& table = hilbert_table<D>.entry;
+  constexpr unsigned DIGIT = (1u << D) - 1;
   std::uint64_t key = 0;
-  for (int b = bits - 1; b >= 0; --b)
-    for (int i = 0; i < D; ++i) key = (key << 1) | ((x[i] >> b) & 1u);
+  unsigned base = 0;  // (state << D) of the initial orientation e = 0, d = 0
+  for (int b = bits - 1; b >= 0; --b) {
+    unsigned l = 0;
+    for (int i = 0; i < D; ++i) l |= ((q[i] >> b) & 1u) << i;
+    const unsigned t = table[base | l];
+    key = (key << D) | (t & DIGIT);
+    base = t >> D;
+  }
   return key;
 }
+
 }  // namespace
 
 template <int D>
@@ -61,7 +112,7 @@ struct Grid {
 
 /// Bits per axis: about 2^(3D) grid cells per point, far fewer bits than 63 / D for
 /// ordinary n, which makes the keys cheaper and the radix sort shorter. Points sharing a grid
-/// cell keep an arbitrary order, which does not matter for locality.
+/// cell keep their input order, which does not matter for locality.
 template <int D>
 int bits_for(std::size_t n) {
   int lg = 0;
@@ -121,70 +172,133 @@ void keys_dispatch(const Grid<D>& g, const double* coords, std::size_t n, std::u
   ((g.bits == B + 4 ? keys_of<D, B + 4>(g, coords, n, keys) : void()), ...);
 }
 
-/// LSD radix sort of (key, index) pairs on the low `key_bits` bits of the key (11-bit digits);
-/// stable, so equal keys keep their (shuffled) order.
-void radix_sort(std::vector<std::pair<std::uint64_t, Index>>& a,
-                std::vector<std::pair<std::uint64_t, Index>>& tmp, int key_bits) {
+/// splitmix64 (Steele, Lea, Flood, "Fast splittable pseudorandom number generators", 2014):
+/// a hash of (seed, i), so that each point's round is drawn in input order, without a shuffle.
+std::uint64_t mix64(std::uint64_t z) {
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+
+/// One element of a round: the Hilbert key and the point's index, either packed into one word
+/// (key << 32 | index, when the key has at most 32 bits: half the memory traffic) or as a pair.
+struct Packed {
+  std::uint64_t v;
+  static Packed make(std::uint64_t key, Index i) { return {(key << 32) | i}; }
+  std::uint64_t key() const { return v >> 32; }
+  Index index() const { return Index(v); }
+  bool operator<(const Packed& o) const { return v < o.v; }
+};
+struct Pair {
+  std::uint64_t k;
+  Index i;
+  static Pair make(std::uint64_t key, Index i) { return {key, i}; }
+  std::uint64_t key() const { return k; }
+  Index index() const { return i; }
+  bool operator<(const Pair& o) const { return k != o.k ? k < o.k : i < o.i; }
+};
+
+/// Stable LSD radix sort of [a, a + m) on the low `key_bits` bits of the keys (11-bit digits),
+/// through tmp (same size); equal keys keep their (input) order.
+template <class E>
+void radix_sort(E* a, E* tmp, std::size_t m, int key_bits) {
   constexpr int DIGIT = 11;
   constexpr std::size_t BUCKETS = std::size_t(1) << DIGIT;
-  tmp.resize(a.size());
-  std::vector<std::size_t> count(BUCKETS);
+  std::array<std::size_t, BUCKETS> count;
+  E* src = a;
+  E* dst = tmp;
   for (int shift = 0; shift < key_bits; shift += DIGIT) {
-    std::fill(count.begin(), count.end(), 0);
-    for (const auto& x : a) ++count[(x.first >> shift) & (BUCKETS - 1)];
+    count.fill(0);
+    for (std::size_t i = 0; i < m; ++i) ++count[(src[i].key() >> shift) & (BUCKETS - 1)];
     std::size_t sum = 0;
     for (auto& c : count) {
       const std::size_t t = c;
       c = sum;
       sum += t;
     }
-    for (const auto& x : a) tmp[count[(x.first >> shift) & (BUCKETS - 1)]++] = x;
-    a.swap(tmp);
+    for (std::size_t i = 0; i < m; ++i)
+      dst[count[(src[i].key() >> shift) & (BUCKETS - 1)]++] = src[i];
+    std::swap(src, dst);
   }
+  if (src != a) std::copy(src, src + m, a);
 }
 
-/// Sorts the indices [begin, end) by their precomputed Hilbert keys.
-void hilbert_sort_range(const std::vector<std::uint64_t>& keys, int key_bits, Index* begin,
-                        Index* end, std::vector<std::pair<std::uint64_t, Index>>& scratch,
-                        std::vector<std::pair<std::uint64_t, Index>>& tmp) {
-  const std::size_t m = std::size_t(end - begin);
-  scratch.resize(m);
-  for (std::size_t i = 0; i < m; ++i) scratch[i] = {keys[begin[i]], begin[i]};
-  if (m < 4096) std::sort(scratch.begin(), scratch.end());
-  else radix_sort(scratch, tmp, key_bits);
-  for (std::size_t i = 0; i < m; ++i) begin[i] = scratch[i].second;
+/// The rounds and the curve order: each point's round drawn from (seed, index); round k (the
+/// last inserted is round 0) holds about ratio^k (1 - ratio) of the points, as the successive
+/// prefixes [0, n ratio^k) of a shuffle would (Amenta–Choi–Rote); the first round is the rest
+/// once a round would have at most min_round points. Points are grouped by round (first round
+/// first) with a counting sort in input order, then each round is sorted by key.
+template <class E>
+std::vector<Index> order_rounds(const std::vector<std::uint64_t>& keys, int key_bits,
+                                const SpatialSortOptions& options) {
+  const std::size_t n = keys.size();
+  // Number of rounds, as the prefix scheme would make them.
+  int rounds = 1;
+  double ratio = 0;
+  if (options.brio) {
+    ratio = std::clamp(options.round_ratio, 0.0, 0.9);
+    std::size_t end = n;
+    while (end > options.min_round) {
+      const std::size_t begin = std::size_t(double(end) * ratio);
+      if (begin == 0 || begin >= end) break;
+      end = begin;
+      ++rounds;
+    }
+  }
+  // P(round >= k) = ratio^k: thresholds on a uniform 53-bit draw.
+  std::vector<std::uint64_t> threshold(std::size_t(rounds), 0);
+  for (int k = 1; k < rounds; ++k)
+    threshold[std::size_t(k)] = std::uint64_t(std::ldexp(std::pow(ratio, k), 53));
+  // rounds <= 1 + log(2^32) / log(1 / 0.9) < 256 for any n of 32-bit indices.
+  std::vector<std::uint8_t> round_of(rounds > 1 ? n : 0);
+  std::vector<std::size_t> start(std::size_t(rounds) + 1, 0);
+  if (rounds > 1) {
+    const std::uint64_t seed = mix64(options.seed ^ 0x9e3779b97f4a7c15ULL);
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::uint64_t u = mix64(seed + i) >> 11;
+      int r = 0;
+      for (int k = 1; k < rounds; ++k) r += u < threshold[std::size_t(k)];
+      round_of[i] = std::uint8_t(rounds - 1 - r);  // slot 0 = the first round inserted
+      ++start[std::size_t(rounds - r)];
+    }
+  } else {
+    start[1] = n;
+  }
+  for (int k = 0; k < rounds; ++k) start[std::size_t(k) + 1] += start[std::size_t(k)];
+  std::vector<E> items(n), tmp;
+  {
+    std::vector<std::size_t> fill(start.begin(), start.end() - 1);
+    for (std::size_t i = 0; i < n; ++i)
+      items[fill[rounds > 1 ? round_of[i] : 0]++] = E::make(keys[i], Index(i));
+  }
+  for (int k = 0; k < rounds; ++k) {
+    E* a = items.data() + start[std::size_t(k)];
+    const std::size_t m = start[std::size_t(k) + 1] - start[std::size_t(k)];
+    if (m < 4096) {
+      std::sort(a, a + m);  // (key, index): the stable order
+    } else {
+      tmp.resize(m);
+      radix_sort(a, tmp.data(), m, key_bits);
+    }
+  }
+  std::vector<Index> order(n);
+  for (std::size_t i = 0; i < n; ++i) order[i] = items[i].index();
+  return order;
 }
 
 }  // namespace
 
 template <int D>
-std::vector<Index> spatial_sort(const double* coords, std::size_t n, const SpatialSortOptions& options) {
-  std::vector<Index> order(n);
-  std::iota(order.begin(), order.end(), Index(0));
-  if (n < 2) return order;
+std::vector<Index> spatial_sort(const double* coords, std::size_t n,
+                                const SpatialSortOptions& options) {
+  if (n < 2) return std::vector<Index>(n, Index(0));
   const Grid<D> g = make_grid<D>(coords, n);
-  // Keys in input order (sequential reads of the coordinates); the rounds then gather 8-byte
-  // keys instead of D doubles at shuffled positions.
+  // Keys in input order (sequential reads of the coordinates).
   std::vector<std::uint64_t> keys(n);
   keys_dispatch<D>(g, coords, n, keys.data(), std::make_integer_sequence<int, 63 / D - 3>{});
   const int key_bits = D * g.bits;
-  std::vector<std::pair<std::uint64_t, Index>> scratch, tmp;
-  if (!options.brio) {
-    hilbert_sort_range(keys, key_bits, order.data(), order.data() + n, scratch, tmp);
-    return order;
-  }
-  std::mt19937_64 rng(options.seed);
-  std::shuffle(order.begin(), order.end(), rng);
-  // Rounds from the last (largest) to the first: [0, n*r^k) ... [n*r, n).
-  const double ratio = std::clamp(options.round_ratio, 0.0, 0.9);
-  std::size_t end = n;
-  while (end > 0) {
-    std::size_t begin = end > options.min_round ? std::size_t(double(end) * ratio) : 0;
-    if (begin >= end) begin = 0;
-    hilbert_sort_range(keys, key_bits, order.data() + begin, order.data() + end, scratch, tmp);
-    end = begin;
-  }
-  return order;
+  return key_bits <= 32 ? order_rounds<Packed>(keys, key_bits, options)
+                        : order_rounds<Pair>(keys, key_bits, options);
 }
 
 template std::uint64_t hilbert_key<2>(const std::uint32_t (&)[2], int);

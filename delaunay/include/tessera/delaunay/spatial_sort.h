@@ -10,10 +10,14 @@
 /// randomness between rounds keeps the expected work of randomized incremental construction; the
 /// curve order inside a round keeps point location short and memory access local.
 ///
-/// The Hilbert index is computed on a 2^b grid over the bounding box with Skilling's transpose
-/// algorithm ("Programming the Hilbert curve", AIP Conf. Proc. 707, 2004), b = ceil(log2(n) / D)
-/// + 3 bits per axis (about 2^(3D) grid cells per point; at most 63 / D), then each round is
-/// sorted by key (LSD radix sort, 11-bit digits). Shared by Triangulation3 and Triangulation4.
+/// The Hilbert index is computed on a 2^b grid over the bounding box, b = ceil(log2(n) / D) + 3
+/// bits per axis (about 2^(3D) grid cells per point; at most 63 / D), one level per lookup in a
+/// state table built from Hamilton's formulation of Butz's algorithm (C. H. Hamilton, "Compact
+/// Hilbert indices", Dalhousie University TR CS-2006-07, 2006). Each point's round is drawn from a
+/// hash of (seed, index) with the probabilities of the prefix scheme (round k from the end holds
+/// about ratio^k (1 - ratio) of the points), the points are grouped by round with a counting sort
+/// in input order, and each round is sorted by key (LSD radix sort, 11-bit digits): no shuffle,
+/// no gather at random positions. Shared by Triangulation3 and Triangulation4.
 
 #include <cstddef>
 #include <cstdint>
