@@ -4,6 +4,7 @@
 // Layout and orientation: delaunay/anatomy.h. The search of the region:
 // triangulation3_conflict.cpp.
 #include <algorithm>
+#include <bit>
 #include <cstdint>
 #include <cstring>
 
@@ -62,6 +63,11 @@ void Triangulation3::star_conflict_region_(Index v) {
   auto slot = [](Index u) { return std::size_t(Index(u + 2)); };
   {
     const Index* const cvx = cell_vertex_.data();
+    if (regular) {  // for (2): which facets of each conflict cell are on the boundary
+      std::uint8_t* const cmk = cell_mark_.data();
+      for (std::size_t i = 0; i < nf; ++i)
+        cmk[bf[i] >> 2] |= std::uint8_t(MARK_BOUNDARY << (bf[i] & 3u));
+    }
     for (std::size_t i = nf; i-- > 0;) {
       const Index* src = cvx + 4 * (bf[i] >> 2);
       const int* fv = FACET_VERTEX[bf[i] & 3u];
@@ -78,19 +84,29 @@ void Triangulation3::star_conflict_region_(Index v) {
   // (2) Regular: vertices of the region that are not on its boundary disappear: they become
   // hidden (listed once: appended to occ with their slot pointing there). Hidden points of
   // destroyed cells are re-attached after the star.
+  // Vertex k of a conflict cell lies on each of the cell's facets but facet k: a cell with two
+  // boundary facets has all its vertices on the boundary, a cell with one (facet k) all but
+  // vertex k; only the others are looked up (in the same order as a test of every vertex).
   newly_hidden_.clear();
   if (regular) {
     std::size_t n = 3 * nf;
-    for (const Index c : conflict_cells_)
-      for (int k = 0; k < 4; ++k) {
-        const Index u = cell_vertex_[4 * c + Index(k)];
-        if (u == v || u == INFINITE_VERTEX) continue;
-        const Index r = vt[slot(u)];
-        if (r < n && occ[r] == u) continue;  // on the boundary, or listed already
-        vt[slot(u)] = Index(n);
-        occ[n++] = u;
-        newly_hidden_.push_back(u);
-      }
+    auto check = [&](Index u) {
+      if (u == v || u == INFINITE_VERTEX) return;
+      const Index r = vt[slot(u)];
+      if (r < n && occ[r] == u) return;  // on the boundary, or listed already
+      vt[slot(u)] = Index(n);
+      occ[n++] = u;
+      newly_hidden_.push_back(u);
+    };
+    for (const Index c : conflict_cells_) {
+      const unsigned m = unsigned(cell_mark_[c]) / MARK_BOUNDARY;
+      const Index* cv = &cell_vertex_[4 * c];
+      if (m == 0) {
+        for (int k = 0; k < 4; ++k) check(cv[k]);
+      } else if ((m & (m - 1)) == 0) {
+        check(cv[std::countr_zero(m)]);  // one boundary facet: its opposite vertex
+      }  // two or more boundary facets: every vertex is on one
+    }
     for (const Index c : conflict_cells_)
       if (cell_mark_[c] & MARK_HIDDEN) detach_hidden_(c);
   }

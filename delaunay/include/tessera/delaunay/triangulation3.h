@@ -309,6 +309,9 @@ class Triangulation3 {
   static constexpr std::uint8_t MARK_CONFLICT = 1;  ///< scratch: cell is in the conflict region
   static constexpr std::uint8_t MARK_TESTED = 2;    ///< scratch: tested, not in conflict
   static constexpr std::uint8_t MARK_HIDDEN = 4;    ///< persistent: cell has hidden points
+  /// scratch of a regular star: MARK_BOUNDARY << k set when facet k of a conflict cell is on the
+  /// region's boundary (bits 4..7; the cell is freed, marks cleared, at the end of the star)
+  static constexpr std::uint8_t MARK_BOUNDARY = 16;
 
   Kind kind_;
   bool built_ = false;  ///< the first tetrahedron exists
