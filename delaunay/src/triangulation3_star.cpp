@@ -99,16 +99,16 @@ void Triangulation3::star_conflict_region_(Index v) {
       newly_hidden_.push_back(u);
     };
     for (const Index c : conflict_cells_) {
-      const unsigned m = unsigned(cell_mark_[c]) / MARK_BOUNDARY;
+      const std::uint8_t mark = cell_mark_[c];
+      const unsigned m = unsigned(mark) / MARK_BOUNDARY;
       const Index* cv = &cell_vertex_[4 * c];
       if (m == 0) {
         for (int k = 0; k < 4; ++k) check(cv[k]);
       } else if ((m & (m - 1)) == 0) {
         check(cv[std::countr_zero(m)]);  // one boundary facet: its opposite vertex
       }  // two or more boundary facets: every vertex is on one
+      if (mark & MARK_HIDDEN) detach_hidden_(c);  // (touches neither the tags nor the list)
     }
-    for (const Index c : conflict_cells_)
-      if (cell_mark_[c] & MARK_HIDDEN) detach_hidden_(c);
   }
 
   // (3) The destroyed cells are intact (and stay so until (6)).
