@@ -22,6 +22,10 @@
 /// insphere POSITIVE when e is inside the sphere of positively oriented a, b, c, d.
 
 #include <cmath>
+#include <cstdint>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 #include <utility>
 
 #include "tessera/kernel/point.h"
@@ -176,37 +180,80 @@ inline Sign power_filter(const Point3& a, double wa, const Point3& b, double wb,
   return Sign::ZERO;
 }
 
-// ---- exact fast path for small integer differences ---------------------------------------------
+// ---- exact fast path for small integer input ----------------------------------------------------
 //
-// When every difference is an integer of magnitude <= 2^16 (orient3d) or <= 2^8 (insphere), every
-// intermediate of the double evaluation above is an integer below 2^53, so the double result is
-// exact, zero included. Integer grids (the worst case of the perturbation) take this path instead
-// of the GMP evaluation.
+// When every input coordinate is an integer (of magnitude <= 2^31, so that every difference of
+// two coordinates is exact) and every difference is at most 2^16 (orient3d) or 2^8 (insphere) in
+// magnitude, every intermediate of the double evaluations below is an integer below 2^53
+// (orient3d: <= 6 * 2^48; insphere: <= 72 * 2^40), so the double result is exact, zero included.
+// Integer grids (the worst case of the perturbation) take this path instead of the GMP evaluation.
+// The coordinates themselves must be checked, not only the computed differences: a rounded
+// difference can be an integer when the exact one is not (1.1 - 0.1 == 1.0 in double), and the
+// determinant of the rounded differences is then not the exact one (regression test in
+// tests/delaunay/test_triangulation3_regular.cpp).
 
-/// True when |d| <= limit and d is an integer (limit < 2^53).
-inline bool small_integer(double d, double limit) {
-  return std::fabs(d) <= limit && double(static_cast<long long>(d)) == d;
+/// True when every coordinate of the N points is an integer of magnitude <= 2^31 and every
+/// coordinate difference to the last point is at most `limit` in magnitude; then every such
+/// difference is an exact integer (a difference of two integers below 2^52 is exact). Checking
+/// only the computed differences would not do: 1.1 - 0.1 == 1.0 in double.
+/// SSE2: two coordinates per operation, no branch; x is an integer of magnitude <= 2^31 iff
+/// cvtdq2pd(cvttpd2dq(x)) == x (out of range and NaN convert to -2^31, which compares equal only
+/// to -2^31 itself, an integer in range).
+template <int N>
+inline bool small_integer_points(const Point3* const (&p)[N], double limit) {
+  const Point3& o = *p[N - 1];
+#if defined(__SSE2__)
+  auto integer = [](__m128d v) { return _mm_cmpeq_pd(_mm_cvtepi32_pd(_mm_cvttpd_epi32(v)), v); };
+  const __m128d absmask = _mm_castsi128_pd(_mm_set1_epi64x(0x7fffffffffffffffLL));
+  const __m128d lim = _mm_set1_pd(limit);
+  auto near = [&](__m128d v, __m128d w) {
+    return _mm_cmple_pd(_mm_and_pd(_mm_sub_pd(v, w), absmask), lim);
+  };
+  const __m128d oxy = _mm_loadu_pd(&o.x), oz = _mm_set1_pd(o.z);
+  __m128d ok = integer(oxy);
+  for (int i = 0; i + 1 < N; ++i) {
+    const __m128d xy = _mm_loadu_pd(&p[i]->x);
+    ok = _mm_and_pd(ok, _mm_and_pd(integer(xy), near(xy, oxy)));
+  }
+  for (int i = 0; i < N; i += 2) {  // z coordinates in pairs (the last one with o's again)
+    const __m128d z = _mm_set_pd(i + 1 < N ? p[i + 1]->z : o.z, p[i]->z);
+    ok = _mm_and_pd(ok, _mm_and_pd(integer(z), near(z, oz)));
+  }
+  return _mm_movemask_pd(ok) == 3;
+#else
+  auto integer = [](double x) {  // the cast is evaluated only in range (no UB)
+    return std::fabs(x) <= 0x1p31 && double(static_cast<std::int32_t>(x)) == x;
+  };
+  if (!(integer(o.x) && integer(o.y) && integer(o.z))) return false;
+  for (int i = 0; i + 1 < N; ++i) {
+    const Point3& q = *p[i];
+    if (!(integer(q.x) && integer(q.y) && integer(q.z))) return false;
+    if (!(std::fabs(q.x - o.x) <= limit && std::fabs(q.y - o.y) <= limit &&
+          std::fabs(q.z - o.z) <= limit))
+      return false;
+  }
+  return true;
+#endif
 }
 
-/// Exact sign of orient3d when the differences are small integers; `ok` false otherwise.
+/// Exact sign of orient3d when the input is small integers (differences to a at most 2^16);
+/// `ok` false otherwise.
 inline Sign orient3d_small_integer(const Point3& a, const Point3& b, const Point3& c,
                                    const Point3& d, bool& ok) {
-  const double t[9] = {b.x - a.x, b.y - a.y, b.z - a.z, c.x - a.x, c.y - a.y,
-                       c.z - a.z, d.x - a.x, d.y - a.y, d.z - a.z};
-  ok = true;
-  for (const double x : t) ok = ok && small_integer(x, 65536.0);
+  const Point3* p[4] = {&b, &c, &d, &a};
+  ok = small_integer_points(p, 65536.0);
   if (!ok) return Sign::ZERO;
   return sign_of(orient3d_value(a, b, c, d));
 }
 
-/// Exact sign of insphere when the differences are small integers; `ok` false otherwise.
+/// Exact sign of insphere when the input is small integers (differences to e at most 2^8);
+/// `ok` false otherwise.
 inline Sign insphere_small_integer(const Point3& a, const Point3& b, const Point3& c,
                                    const Point3& d, const Point3& e, bool& ok) {
-  const Point3 q[4] = {a - e, b - e, c - e, d - e};
-  ok = true;
-  for (const Point3& x : q)
-    ok = ok && small_integer(x.x, 256.0) && small_integer(x.y, 256.0) && small_integer(x.z, 256.0);
+  const Point3* p[5] = {&a, &b, &c, &d, &e};
+  ok = small_integer_points(p, 256.0);
   if (!ok) return Sign::ZERO;
+  const Point3 q[4] = {a - e, b - e, c - e, d - e};
   const double l[4] = {squared_norm(q[0]), squared_norm(q[1]), squared_norm(q[2]),
                        squared_norm(q[3])};
   // det[q_i, l_i] expanded along the lift column; orient3d_value(0, x, y, z) = det[x; y; z].
@@ -232,15 +279,21 @@ Sign insphere_perturbation(const Point3& a, const Point3& b, const Point3& c, co
   auto less = [](const Point3* x, const Point3* y) {
     return x->x < y->x || (x->x == y->x && (x->y < y->y || (x->y == y->y && x->z < y->z)));
   };
-  // Insertion sort of five pointers.
+  // The two largest, in the order of a stable ascending sort (ties: the later argument is the
+  // larger): 7 comparisons instead of a sort.
+  int m1 = 0;
   for (int i = 1; i < 5; ++i)
-    for (int j = i; j > 0 && less(p[j], p[j - 1]); --j) std::swap(p[j], p[j - 1]);
-  for (int i = 4; i > 2; --i) {
+    if (!less(p[i], p[m1])) m1 = i;
+  int m2 = m1 == 0 ? 1 : 0;
+  for (int i = m2 + 1; i < 5; ++i)
+    if (i != m1 && !less(p[i], p[m2])) m2 = i;
+  for (const int m : {m1, m2}) {
+    const Point3* x = p[m];
     Sign o = Sign::ZERO;
-    if (p[i] == &e) return Sign::NEGATIVE;
-    if (p[i] == &d) o = orient(a, b, c, e);
-    else if (p[i] == &c) o = orient(a, b, e, d);
-    else if (p[i] == &b) o = orient(a, e, c, d);
+    if (x == &e) return Sign::NEGATIVE;
+    if (x == &d) o = orient(a, b, c, e);
+    else if (x == &c) o = orient(a, b, e, d);
+    else if (x == &b) o = orient(a, e, c, d);
     else o = orient(e, b, c, d);
     if (o != Sign::ZERO) return o;
   }

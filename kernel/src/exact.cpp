@@ -344,6 +344,34 @@ Sign flat_predicate(const char* pred, const P* const* pts, const double* const* 
   return to_sign(perturbed_result(L) * o);
 }
 
+/// perturbed_result (above) for the 3D in-sphere / power tests on five points, with every
+/// coefficient orientation decided by the fixed-width stage: the coefficient of row i is
+/// orient_without(L, i) = det[1 x_j]_{j != i} = orient3d of the other four points in their order
+/// (translation and the positive common scale do not change its sign), so the answer is the GMP
+/// path's whenever every orientation it needs is in the fixed range. Weights never enter. False
+/// (result unspecified) when an orientation is out of range: then the GMP path runs.
+bool perturbed_fixed3(const Point3* const* p, int& result) {
+  int idx[5] = {0, 1, 2, 3, 4};
+  // stable sort, lexicographically decreasing (perturbed_result's std::stable_sort order)
+  for (int i = 1; i < 5; ++i)
+    for (int j = i; j > 0 && lex_less(coords(*p[idx[j - 1]]), coords(*p[idx[j]]), 3); --j)
+      std::swap(idx[j], idx[j - 1]);
+  for (const int i : idx) {
+    const Point3* r[4];
+    int m = 0;
+    for (int j = 0; j < 5; ++j)
+      if (j != i) r[m++] = p[j];
+    int o = 0;
+    if (!fixed::orient3d(*r[0], *r[1], *r[2], *r[3], o)) return false;
+    if (o != 0) {
+      result = ((i + 5) % 2 == 0) ? o : -o;
+      return true;
+    }
+  }
+  result = 0;
+  return true;
+}
+
 }  // namespace
 
 // ---- 3D
@@ -364,9 +392,16 @@ Sign insphere(const Point3& a, const Point3& b, const Point3& c, const Point3& d
 Sign insphere_perturbed(const Point3& a, const Point3& b, const Point3& c, const Point3& d,
                         const Point3& e, bool* perturbed) {
   const Point3* p[] = {&a, &b, &c, &d, &e};
-  if (int sg = 0; fixed::sphere3(p, nullptr, sg) && sg != 0) {
-    if (perturbed) *perturbed = false;
-    return to_sign(-sg);
+  if (int sg = 0; fixed::sphere3(p, nullptr, sg)) {
+    if (sg != 0) {
+      if (perturbed) *perturbed = false;
+      return to_sign(-sg);
+    }
+    // exact zero (cospherical): the perturbation on fixed-width orientations when in range
+    if (int r = 0; perturbed_fixed3(p, r)) {
+      if (perturbed) *perturbed = true;
+      return to_sign(r);
+    }
   }
   return lifted_predicate("insphere_perturbed", p, nullptr, true, perturbed);
 }
@@ -384,9 +419,15 @@ Sign power_test3_perturbed(const WeightedPoint3& a, const WeightedPoint3& b,
                            const WeightedPoint3& e, bool* perturbed) {
   const Point3* p[] = {&a.p, &b.p, &c.p, &d.p, &e.p};
   const double* w[] = {&a.w, &b.w, &c.w, &d.w, &e.w};
-  if (int sg = 0; fixed::sphere3(p, w, sg) && sg != 0) {
-    if (perturbed) *perturbed = false;
-    return to_sign(-sg);
+  if (int sg = 0; fixed::sphere3(p, w, sg)) {
+    if (sg != 0) {
+      if (perturbed) *perturbed = false;
+      return to_sign(-sg);
+    }
+    if (int r = 0; perturbed_fixed3(p, r)) {  // as in insphere_perturbed (weights do not enter)
+      if (perturbed) *perturbed = true;
+      return to_sign(r);
+    }
   }
   return lifted_predicate("power_test3_perturbed", p, w, true, perturbed);
 }

@@ -21,7 +21,8 @@ namespace {
 // with the filter's cofactor formula on two's-complement integers of a few 64-bit limbs, on the
 // stack, is exact and several times cheaper. It is used only when every translated difference is
 // below 2^kFixedDiffBits in magnitude, which bounds every intermediate (see the widths below);
-// otherwise the GMP path runs. A zero result is exact too; the perturbation (rare) stays in GMP.
+// otherwise the GMP path runs. A zero result is exact too; the perturbation of a zero in-sphere
+// test then takes its orientations from orient3d here as well (exact.cpp, perturbed_fixed3).
 
 __extension__ typedef unsigned __int128 u128;  // GCC/Clang extension (limb products)
 
@@ -253,12 +254,35 @@ bool fixed_sphere3_narrow(const Fx<2> (&x)[5][3], int& sign) {
   return true;
 }
 
+/// Narrow variant of orient3d for translated differences below 2^62 (as fixed_sphere3_narrow):
+/// 2x2 minors in one signed __int128 (< 2 * 2^124 = 2^125), their products with a difference in
+/// 3 limbs (< 2^187), the determinant in 3 limbs (< 3 * 2^187 < 2^189; signed capacity 2^191).
+/// Same formula as orient3d below. False when a difference is too wide.
+bool fixed_orient3d_narrow(const Fx<2> (&x)[4][3], int& sign) {
+  std::int64_t q[4][3];
+  for (int i = 1; i < 4; ++i)
+    for (int k = 0; k < 3; ++k) {
+      const std::int64_t lo = std::int64_t(x[i][k].w[0]);
+      if (x[i][k].w[1] != (lo < 0 ? ~std::uint64_t(0) : 0)) return false;
+      if (lo >= (std::int64_t(1) << 62) || lo <= -(std::int64_t(1) << 62)) return false;
+      q[i][k] = lo;
+    }
+  const i128 m1 = i128(q[2][1]) * q[3][2] - i128(q[2][2]) * q[3][1];
+  const i128 m2 = i128(q[1][1]) * q[3][2] - i128(q[1][2]) * q[3][1];
+  const i128 m3 = i128(q[1][1]) * q[2][2] - i128(q[1][2]) * q[2][1];
+  const Fx<3> det =
+      fx_add(fx_sub(mul_64_128(q[1][0], m1), mul_64_128(q[2][0], m2)), mul_64_128(q[3][0], m3));
+  sign = fx_sign(det);
+  return true;
+}
+
 }  // namespace
 
 bool orient3d(const Point3& a, const Point3& b, const Point3& c, const Point3& d, int& sign) {
   const Point3* p[] = {&a, &b, &c, &d};
   Fx<2> x[4][3];
   if (!fixed_load<4>(p, nullptr, 0, x, nullptr)) return false;
+  if (fixed_orient3d_narrow(x, sign)) return true;
   // m1 = c_y d_z - c_z d_y etc. (rows 1..3 = b, c, d translated by a)
   const Fx<4> m1 = fx_sub(fx_mul(x[2][1], x[3][2]), fx_mul(x[2][2], x[3][1]));
   const Fx<4> m2 = fx_sub(fx_mul(x[1][1], x[3][2]), fx_mul(x[1][2], x[3][1]));

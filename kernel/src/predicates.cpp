@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "tessera/common/error.h"
+#include "exact_coplanar.h"
 
 namespace tessera::kernel {
 namespace {
@@ -358,11 +359,16 @@ Sign coplanar_orient(const Point3& p, const Point3& q, const Point3& r, const Po
   return Sign::ZERO;
 }
 
+// The exact stage of the coplanar tests: small integers first (exact_coplanar.h: closed forms in
+// 64/128-bit integers, perturbation included; grids' hull facets), then GMP. Both count as exact.
+
 Sign coplanar_side_of_bounded_circle(const Point3& p, const Point3& q, const Point3& r,
                                      const Point3& s) {
   detail::count_call(PredicateId::coplanar_circle);
   if (const int f = flat3_filter(p, q, r, s); f != 0) return static_cast<Sign>(f);
   count_exact(PredicateId::coplanar_circle);
+  Sign out = Sign::ZERO;
+  if (bool u = false; exact::small::coplanar_circle(p, q, r, s, nullptr, false, out, u)) return out;
   return exact::coplanar_side_of_bounded_circle(p, q, r, s);
 }
 
@@ -371,6 +377,8 @@ Sign coplanar_side_of_bounded_circle_perturbed(const Point3& p, const Point3& q,
   detail::count_call(PredicateId::coplanar_circle);
   if (const int f = flat3_filter(p, q, r, s); f != 0) return static_cast<Sign>(f);
   return exact_perturbed(PredicateId::coplanar_circle, [&](bool* u) {
+    Sign out = Sign::ZERO;
+    if (exact::small::coplanar_circle(p, q, r, s, nullptr, true, out, *u)) return out;
     return exact::coplanar_side_of_bounded_circle_perturbed(p, q, r, s, u);
   });
 }
@@ -380,6 +388,10 @@ Sign coplanar_power_test(const WeightedPoint3& p, const WeightedPoint3& q, const
   detail::count_call(PredicateId::coplanar_power);
   if (const int f = flat3_power_filter(p, q, r, s); f != 0) return static_cast<Sign>(f);
   count_exact(PredicateId::coplanar_power);
+  const double w[4] = {p.w, q.w, r.w, s.w};
+  Sign out = Sign::ZERO;
+  if (bool u = false; exact::small::coplanar_circle(p.p, q.p, r.p, s.p, w, false, out, u))
+    return out;
   return exact::coplanar_power_test(p, q, r, s);
 }
 
@@ -388,6 +400,9 @@ Sign coplanar_power_test_perturbed(const WeightedPoint3& p, const WeightedPoint3
   detail::count_call(PredicateId::coplanar_power);
   if (const int f = flat3_power_filter(p, q, r, s); f != 0) return static_cast<Sign>(f);
   return exact_perturbed(PredicateId::coplanar_power, [&](bool* u) {
+    const double w[4] = {p.w, q.w, r.w, s.w};
+    Sign out = Sign::ZERO;
+    if (exact::small::coplanar_circle(p.p, q.p, r.p, s.p, w, true, out, *u)) return out;
     return exact::coplanar_power_test_perturbed(p, q, r, s, u);
   });
 }

@@ -221,6 +221,81 @@ TEST_CASE("triangulation3 filters: small-integer exact path and perturbation mat
   CHECK(perturbed > 100);
 }
 
+TEST_CASE("triangulation3 filters: rounded integer differences are not taken for exact ones") {
+  // 1.1 - 0.1 and 2.1 - 0.1 round to 1 and 2: the rounded differences of a, b, c, d are those
+  // of a flat configuration, the exact ones are not (the old check of the differences alone
+  // answered ZERO here). The in-sphere test must refuse such input as well.
+  REQUIRE(1.1 - 0.1 == 1.0);
+  REQUIRE(2.1 - 0.1 == 2.0);
+  const Point3 a{0.1, 0, 0}, b{1.1, 0, 1}, c{0.1, 1, 0}, d{2.1, 0, 2};
+  REQUIRE(kernel::orient3d(a, b, c, d) != Sign::ZERO);
+  bool ok = true;
+  const Sign o = tessera::delaunay::detail::orient3d_small_integer(a, b, c, d, ok);
+  CHECK_FALSE(ok);
+  CHECK((!ok || o == kernel::orient3d(a, b, c, d)));
+  const Point3 e{0.1, 0, 0}, x{1.1, 0, 0}, y{0.1, 1, 0}, z{0.1, 0, 1}, w{1.1, 1, 1};
+  const Sign s = tessera::delaunay::detail::insphere_small_integer(x, y, z, w, e, ok);
+  CHECK_FALSE(ok);
+  CHECK((!ok || s == kernel::insphere(x, y, z, w, e)));
+}
+
+TEST_CASE("triangulation3 filters: small-integer paths on near-integer input match the kernel") {
+  // Integer points in a small box, some coordinates replaced by near-integers (k + 0.1, whose
+  // differences may round to integers, k + 2^-60, k - 2^-40) or large integers: the small-integer
+  // paths must either refuse or give the exact answer, and the perturbation (its small-integer
+  // branch and its generic one) must equal the kernel's.
+  std::mt19937_64 rng(19);
+  std::uniform_int_distribution<int> gi(-2, 2);
+  auto coord = [&]() {
+    const double k = double(gi(rng));
+    switch (rng() % 16) {
+      case 0: return k + 0.1;
+      case 1: return k + 0x1p-60;
+      case 2: return k - 0x1p-40;
+      case 3: return k + 0x1p52;
+      default: return k;
+    }
+  };
+  const int n = int(std::max(20000.0, 150000.0 * scale()));
+  int small_orient = 0, small_sphere = 0, perturbed = 0;
+  for (int it = 0; it < n; ++it) {
+    Point3 p[5];
+    for (auto& q : p) q = {coord(), coord(), coord()};
+    bool ok = false;
+    const Sign o = tessera::delaunay::detail::orient3d_small_integer(p[0], p[1], p[2], p[3], ok);
+    const Sign ko = kernel::orient3d(p[0], p[1], p[2], p[3]);
+    if (ok) {
+      ++small_orient;
+      REQUIRE(o == ko);
+    }
+    if (ko == Sign::ZERO) continue;
+    if (ko == Sign::NEGATIVE) std::swap(p[0], p[1]);
+    bool distinct = true;
+    for (int i = 0; i < 5; ++i)
+      for (int j = i + 1; j < 5; ++j) distinct &= !(p[i] == p[j]);
+    if (!distinct) continue;
+    const Sign s = tessera::delaunay::detail::insphere_small_integer(p[0], p[1], p[2], p[3], p[4], ok);
+    const Sign ks = kernel::insphere(p[0], p[1], p[2], p[3], p[4]);
+    if (ok) {
+      ++small_sphere;
+      REQUIRE(s == ks);
+    }
+    if (ks != Sign::ZERO) continue;
+    ++perturbed;
+    const Sign y = tessera::delaunay::detail::insphere_perturbation(
+        p[0], p[1], p[2], p[3], p[4],
+        [](const Point3& a, const Point3& b, const Point3& c, const Point3& d) {
+          return kernel::orient3d(a, b, c, d);
+        });
+    REQUIRE(y == kernel::insphere_perturbed(p[0], p[1], p[2], p[3], p[4]));
+  }
+  MESSAGE("small orient ", small_orient, ", small insphere ", small_sphere, ", perturbed ",
+          perturbed, " of ", n);
+  CHECK(small_orient > n / 20);
+  CHECK(small_sphere > n / 100);
+  CHECK(perturbed > n / 1000);
+}
+
 TEST_CASE("triangulation3 filters: power filter agrees with kernel::power_test3") {
   std::mt19937_64 rng(17);
   std::uniform_real_distribution<double> u(-1, 1), uw(0, 0.1);

@@ -3,9 +3,12 @@
 // range: results are checked against configurations whose sign is known by construction.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <random>
 
+#include "kernel/rational_reference.h"
 #include "tessera/kernel/exact.h"
 #include "tessera/kernel/predicates.h"
 
@@ -114,4 +117,48 @@ TEST_CASE("exact: diametric sphere and distance comparisons far from unit scale"
     CHECK(compare_power_distance(Point3{0, 0, 0}, {x, s * s},
                                  {Point3{0, 0, 0}, std::ldexp(1.0, -1074)}) == Sign::POSITIVE);
   }
+}
+
+// The fixed-width orient3d (exact_fixed.cpp: a narrow __int128 path for differences below 2^62,
+// the general limbs beyond) and the fixed-width perturbation of the in-sphere test (exact.cpp)
+// against the rational reference, on near-coplanar, exactly coplanar and cospherical dyadic
+// input at several scales, narrow and wide.
+TEST_CASE("exact: fixed-width orient3d and perturbed in-sphere against the rational reference") {
+  std::mt19937_64 rng(29);
+  std::uniform_int_distribution<int> small(-3, 3);
+  const char* sc = std::getenv("TESSERA_TEST_SCALE");  // 0.1 under the sanitizers
+  const int n = int(100000 * std::min(1.0, std::max(0.1, sc ? std::atof(sc) : 1.0)));
+  int zero = 0, perturbed = 0;
+  for (int it = 0; it < n; ++it) {
+    // dyadic grid points (spacing 2^-s, offset), large spans reach the wide path
+    const int sh = int(rng() % 6) * 16 - 40;  // 2^-40 .. 2^40
+    const double span = std::ldexp(1.0, sh);
+    const double off = it % 3 == 0 ? std::ldexp(1.0, sh + 70) : 0.375;  // wide: |diff| ~ 2^(sh+70)
+    auto pt = [&]() {
+      return Point3{off + span * small(rng), span * small(rng), -off + span * small(rng)};
+    };
+    Point3 p[5] = {pt(), pt(), pt(), pt(), pt()};
+    if (it % 7 == 0) {  // nearly coplanar: nudge d by one ulp
+      p[3].x = std::nextafter(p[3].x, INFINITY);
+    }
+    if (it % 3 == 0 && it % 2 == 0) p[1].x += std::ldexp(span, 75);  // far point: wide differences
+    const Sign o = exact::orient3d(p[0], p[1], p[2], p[3]);
+    REQUIRE(o == tessera::test::ref_orient3d(p[0], p[1], p[2], p[3]));
+    if (o == Sign::ZERO) {
+      ++zero;
+      continue;
+    }
+    if (o == Sign::NEGATIVE) std::swap(p[0], p[1]);
+    bool distinct = true;
+    for (int i = 0; i < 5; ++i)
+      for (int j = i + 1; j < 5; ++j) distinct &= !(p[i] == p[j]);
+    if (!distinct) continue;
+    bool used = false;
+    const Sign s = exact::insphere_perturbed(p[0], p[1], p[2], p[3], p[4], &used);
+    perturbed += used;
+    REQUIRE(s == tessera::test::ref_insphere_perturbed(p[0], p[1], p[2], p[3], p[4]));
+  }
+  MESSAGE("coplanar ", zero, ", perturbed in-sphere ", perturbed, " of ", n);
+  CHECK(zero > n / 50);
+  CHECK(perturbed > n / 1000);
 }

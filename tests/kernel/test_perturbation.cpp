@@ -7,13 +7,16 @@
 
 #include <algorithm>
 #include <array>
+#include <cstdint>
 #include <cstdlib>
+#include <limits>
 #include <numeric>
 #include <random>
 #include <vector>
 
 #include "tessera/kernel/exact.h"
 #include "tessera/kernel/predicates.h"
+#include "../../kernel/src/exact_coplanar.h"
 
 using namespace tessera;
 using namespace tessera::kernel;
@@ -335,4 +338,170 @@ TEST_CASE(
       }
     CHECK(degenerate > 5);
   }
+}
+
+// The small-integer stage of the coplanar tests (kernel/src/exact_coplanar.cpp: closed forms in
+// 64/128-bit integers) against the GMP stage (exact::, which never takes it): same sign and same
+// perturbation flag on every input it accepts, and it must accept the grid-like cases.
+TEST_CASE("perturbation: small-integer coplanar tests equal the GMP stage") {
+  std::mt19937_64 rng(11);
+  // lattice planes p0 + a u + b v: axis-parallel, diagonal, generic and steep ones
+  const std::array<std::array<int, 6>, 6> planes{{{1, 0, 0, 0, 1, 0},
+                                                  {0, 1, 0, 0, 0, 1},
+                                                  {1, 1, 0, 0, 0, 1},
+                                                  {1, -1, 0, 1, 1, 1},
+                                                  {1, 2, 3, -2, 0, 1},
+                                                  {3, 0, -1, 1, 5, 2}}};
+  const int trials = 25000 * env_scale();  // >= 1e5 cases at the default scale
+  // span of the lattice coefficients: tiny boxes (cocircular almost always), medium, and near
+  // the stage's bound 2^19 (with u, v of norm <= 5 the differences reach ~2^20: some calls fall
+  // back, which must give the GMP answer through kernel:: too)
+  // (duplicate points occur in the tiny boxes: a violated precondition, still the GMP answer)
+  const std::array<std::int64_t, 8> spans{{1, 1, 1, 2, 2, 6, 1000, std::int64_t(1) << 17}};
+  long accepted = 0, perturbed_cases = 0, weighted_cases = 0, off_plane = 0;
+  for (int t = 0; t < trials; ++t) {
+    const auto& pl = planes[std::size_t(t) % planes.size()];
+    const std::int64_t span = spans[std::size_t(rng() % spans.size())];
+    auto coef = [&] { return std::int64_t(rng() % std::uint64_t(2 * span + 1)) - span; };
+    const double base[3] = {double(std::int64_t(rng() % 2001) - 1000),
+                            double(std::int64_t(rng() % 2001) - 1000),
+                            double(std::int64_t(rng() % 2001) - 1000)};
+    Point3 x[4];
+    for (auto& pt : x) {
+      const std::int64_t a = coef(), b = coef();
+      pt = Point3{base[0] + double(a * pl[0] + b * pl[3]), base[1] + double(a * pl[1] + b * pl[4]),
+                  base[2] + double(a * pl[2] + b * pl[5])};
+    }
+    if (rng() % 16 == 0) x[3].z += 1;  // s off the plane (unless the plane contains z)
+    const bool weighted = rng() % 2 != 0;
+    double w[4] = {0, 0, 0, 0};
+    if (weighted) {
+      ++weighted_cases;
+      const std::uint64_t wr = rng() % 4 == 0 ? (std::uint64_t(1) << 38) : 2;  // up to B^2
+      for (double& wi : w) wi = double(rng() % wr);
+    }
+    if (rng() % 4 == 0) {  // dyadic, non-integer: the stage scales by 2^3 (weights by 2^6)
+      for (auto& pt : x) pt = Point3{std::ldexp(pt.x, -3), std::ldexp(pt.y, -3), std::ldexp(pt.z, -3)};
+      for (double& wi : w) wi = std::ldexp(wi, -6);
+    }
+    const Point3 &p = x[0], &q = x[1], &r = x[2], &s = x[3];
+    const WeightedPoint3 wp{p, w[0]}, wq{q, w[1]}, wr{r, w[2]}, ws{s, w[3]};
+    for (int perturb = 0; perturb < 2; ++perturb) {
+      Sign fast = Sign::ZERO;
+      bool used = false;
+      const bool ok =
+          exact::small::coplanar_circle(p, q, r, s, weighted ? w : nullptr, perturb != 0, fast, used);
+      bool gmp_used = false;
+      Sign gmp;
+      if (weighted)
+        gmp = perturb ? exact::coplanar_power_test_perturbed(wp, wq, wr, ws, &gmp_used)
+                      : exact::coplanar_power_test(wp, wq, wr, ws);
+      else
+        gmp = perturb ? exact::coplanar_side_of_bounded_circle_perturbed(p, q, r, s, &gmp_used)
+                      : exact::coplanar_side_of_bounded_circle(p, q, r, s);
+      // the public predicates (filter, then this stage or GMP) agree as well
+      const Sign pub = weighted ? (perturb ? coplanar_power_test_perturbed(wp, wq, wr, ws)
+                                           : coplanar_power_test(wp, wq, wr, ws))
+                                : (perturb ? coplanar_side_of_bounded_circle_perturbed(p, q, r, s)
+                                           : coplanar_side_of_bounded_circle(p, q, r, s));
+      // off the plane the answer is unspecified: the stage must leave it to GMP
+      if (orient3d(p, q, r, s) != Sign::ZERO && coplanar_orient(p, q, r) != Sign::ZERO) {
+        CHECK_FALSE(ok);
+        ++off_plane;
+      }
+      if (!ok) continue;
+      ++accepted;
+      REQUIRE(fast == gmp);
+      REQUIRE(used == gmp_used);
+      if (perturb && used) ++perturbed_cases;
+      if (perturb) CHECK(pub == gmp);
+    }
+  }
+  const long total = 2L * trials;
+  MESSAGE("accepted ", accepted, " of ", total, ", perturbed ", perturbed_cases);
+  CHECK(accepted > total / 2);
+  CHECK(perturbed_cases > trials / 20);
+  CHECK(weighted_cases > trials / 4);
+  CHECK(off_plane > 0);
+}
+
+TEST_CASE("perturbation: small-integer coplanar stage limits") {
+  // collinear: ZERO as the GMP stage; the bound 2^19 accepted, 2^19 + 1 refused; non-integers and
+  // non-finite values refused (the GMP stage then throws or decides).
+  const Point3 o{0, 0, 0}, a{1, 0, 0}, b{2, 0, 0}, c{0, 1, 0};
+  Sign out = Sign::POSITIVE;
+  bool used = true;
+  REQUIRE(exact::small::coplanar_circle(o, a, b, c, nullptr, true, out, used));
+  CHECK(out == Sign::ZERO);
+  CHECK(out == exact::coplanar_side_of_bounded_circle_perturbed(o, a, b, c));
+  CHECK_FALSE(used);
+  const double B = exact::small::kFlatBound;
+  const Point3 e1{B, 0, 0}, e2{0, B, 0}, s{B, B, 0}, far{B + 1, 0, 0}, half{0.5, 0, 0};
+  REQUIRE(exact::small::coplanar_circle(o, e1, e2, s, nullptr, true, out, used));
+  CHECK(out == exact::coplanar_side_of_bounded_circle_perturbed(o, e1, e2, s));
+  CHECK(used);
+  CHECK_FALSE(exact::small::coplanar_circle(o, far, e2, s, nullptr, true, out, used));
+  // (0.5, 0, 0) scales to (1, 0, 0) but e2, s then reach 2^20: refused
+  CHECK_FALSE(exact::small::coplanar_circle(o, half, e2, s, nullptr, true, out, used));
+  // dyadic points (a grid of spacing 1/2, cocircular): scaled by 2, accepted
+  const Point3 h1{0.5, 0, 0}, h2{0, 0.5, 0}, h3{0.5, 0.5, 0};
+  REQUIRE(exact::small::coplanar_circle(o, h1, h2, h3, nullptr, true, out, used));
+  CHECK(used);
+  CHECK(out == exact::coplanar_side_of_bounded_circle_perturbed(o, h1, h2, h3));
+  const double wq[4] = {0.25, 0, 0.5, 0};  // weights scale by 4: integers
+  REQUIRE(exact::small::coplanar_circle(o, h1, h2, h3, wq, true, out, used));
+  CHECK(out == exact::coplanar_power_test_perturbed({o, 0.25}, {h1, 0}, {h2, 0.5}, {h3, 0}));
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  CHECK_FALSE(exact::small::coplanar_circle(o, Point3{nan, 0, 0}, e2, s, nullptr, true, out, used));
+  const double wbig[4] = {0, B * B + 1, 0, 0}, wok[4] = {0, B * B, 0, 0};
+  CHECK_FALSE(exact::small::coplanar_circle(o, e1, e2, s, wbig, true, out, used));
+  REQUIRE(exact::small::coplanar_circle(o, e1, e2, s, wok, true, out, used));
+  CHECK(out == exact::coplanar_power_test_perturbed({o, 0}, {e1, B * B}, {e2, 0}, {s, 0}));
+}
+
+// exact.cpp decides the perturbation of a cospherical 3D in-sphere / power test with fixed-width
+// orientations (exact_fixed.cpp) after the fixed-width determinant found the zero. Dyadic,
+// non-integer grid points (2n + 1) 2^-4 take that path (no small-integer stage applies); their
+// answer must be that of the integer points 2n + 1 (same order, same signs: positive scale),
+// decided by predicates.cpp's small-integer stage, and of the explicit numeric perturbation.
+TEST_CASE("perturbation: fixed-width perturbation on dyadic grids equals the integer answer") {
+  std::mt19937_64 rng(23);
+  const int trials = 25000 * env_scale();  // >= 1e5 cases at the default scale
+  int perturbed_cases = 0;
+  for (int t = 0; t < trials; ++t) {
+    const bool weighted = t % 2 != 0;
+    std::vector<Point3> q(5), p(5);
+    std::vector<double> qw(5, 0.0), pw(5, 0.0);
+    for (int i = 0; i < 5; ++i) {
+      for (int k = 0; k < 3; ++k) {
+        const double v = double(2 * std::int64_t(rng() % 3) + 1);  // 3x3x3 grid of odd integers
+        q[std::size_t(i)][std::size_t(k)] = v;
+        p[std::size_t(i)][std::size_t(k)] = std::ldexp(v, -4);
+      }
+      if (weighted) {
+        qw[std::size_t(i)] = double(4 * (rng() % 2));  // integer weights, degenerate too
+        pw[std::size_t(i)] = std::ldexp(qw[std::size_t(i)], -8);
+      }
+    }
+    if (orient3d(q[0], q[1], q[2], q[3]) == Sign::ZERO) continue;
+    bool distinct = true;
+    for (int i = 0; i < 5; ++i)
+      for (int j = i + 1; j < 5; ++j) distinct &= !(q[std::size_t(i)] == q[std::size_t(j)]);
+    if (!distinct) continue;
+    bool used = false;
+    const Sign fast =
+        weighted ? exact::power_test3_perturbed({p[0], pw[0]}, {p[1], pw[1]}, {p[2], pw[2]},
+                                                {p[3], pw[3]}, {p[4], pw[4]}, &used)
+                 : exact::insphere_perturbed(p[0], p[1], p[2], p[3], p[4], &used);
+    const Sign ref = ins3(q, qw, weighted);  // predicates.cpp's small-integer stage
+    REQUIRE(fast == ref);
+    CHECK(ins3(p, pw, weighted) == ref);  // the public predicate on the dyadic points
+    if (used) {
+      ++perturbed_cases;
+      if (perturbed_cases % 50 == 0)
+        CHECK(numeric_perturbed(q, qw, std::vector<bool>(5, true), 40) == int(ref));
+    }
+  }
+  MESSAGE("perturbed ", perturbed_cases, " of ", trials);
+  CHECK(perturbed_cases > trials / 20);
 }
