@@ -155,6 +155,21 @@ Index Triangulation4::new_cell() {
   return c;
 }
 
+void Triangulation4::append_cells(std::size_t k, Index* out) {
+  const std::size_t c0 = cells_.size() / 10;
+  // Neighbour references 5 * c + f stay below NONE.
+  TESSERA_ASSERT_MSG(c0 + k <= std::size_t(0x80000000u / 5), "Triangulation4: cell index overflow");
+  if (cells_.size() + 10 * k > cells_.capacity()) {
+    // Grow by a quarter rather than doubling: this array is most of the memory.
+    const std::size_t more = std::max(cells_.size() / 40 + 64, k);
+    cells_.reserve(cells_.size() + 10 * more);
+    mark_.reserve(mark_.size() + more);
+  }
+  cells_.resize(cells_.size() + 10 * k, NONE);
+  mark_.resize(mark_.size() + k, 0);
+  for (std::size_t i = 0; i < k; ++i) out[i] = Index(c0 + i);
+}
+
 // ---- degenerate starts --------------------------------------------------------------------------
 
 void Triangulation4::build_initial_simplex() {

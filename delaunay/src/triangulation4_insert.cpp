@@ -87,18 +87,16 @@ void Triangulation4::insert_vertex(Index v, Index hint_cell) {
   star_conflicts(v);
   glue_new_cells();
 
+  // The conflict cells are freed (their infinite ones were counted by find_conflicts()): only
+  // writes, to lines the gluing may have pushed out of L1.
   std::uint8_t* const mk = mark_.data();
   Index* const cells = cells_.data();
-  std::size_t ninf = 0;
   for (std::size_t i = 0; i < num_conflict_; ++i) {
     const Index c = conflict_[i];
     mk[c] = 0;
-    Index* p = cells + 10 * std::size_t(c);
-    ninf += (p[0] == INFINITE_VERTEX4) | (p[1] == INFINITE_VERTEX4) | (p[2] == INFINITE_VERTEX4) |
-            (p[3] == INFINITE_VERTEX4) | (p[4] == INFINITE_VERTEX4);
-    p[0] = NONE;  // freed; the free list is appended below in one go
+    cells[10 * std::size_t(c)] = NONE;  // freed; the free list is appended below in one go
   }
-  num_infinite_cells_ -= ninf;
+  num_infinite_cells_ -= num_conflict_infinite_;
   free_cells_.insert(free_cells_.end(), conflict_.begin(),
                      conflict_.begin() + std::ptrdiff_t(num_conflict_));
   num_cells_ += num_boundary_;
@@ -145,7 +143,11 @@ void Triangulation4::find_conflicts(Index c0, Index v) {
   // ahead of their turn.
   static const detail::SphereDets4 sphere_dets = detail::pick_sphere_dets4();
   static const detail::PowerDets4 power_dets = detail::pick_power_dets4();
-  constexpr std::size_t kBatch = 8;
+  // The order in which cells are queued and boundary facets found does not depend on kBatch (the
+  // pending cells are the first-seen neighbours in scan order, whatever the batching), so it only
+  // trades the batch's bookkeeping (a mispredicted loop exit or two per batch) against how far
+  // ahead of their test the pending cells are collected.
+  constexpr std::size_t kBatch = 32;
   auto room = [](std::vector<Index>& a, std::size_t need) {
     if (a.size() < need) a.resize(std::max<std::size_t>(2 * a.size(), need + 64));
   };
@@ -160,6 +162,8 @@ void Triangulation4::find_conflicts(Index c0, Index v) {
   const double wq = options_.weighted ? wts_[v] : 0.0;
   const double seps = static_eps_;
   std::uint64_t tested = 0, slow = 0;  // tests; those the static stage left to in_conflict()
+  // Conflict cells with the infinite vertex: every infinite cell takes the slow stage (NaN).
+  std::size_t ninf = std::size_t(is_infinite(c0));
   room(conflict_, kBatch + 8);
   conflict_[0] = c0;
   mk[c0] = 5;
@@ -221,6 +225,11 @@ void Triangulation4::find_conflicts(Index c0, Index v) {
       if (!(std::fabs(det[t]) > seps)) [[unlikely]] {
         ++slow;
         conflict = in_conflict(n, v);
+        const Index* pv = cells + 10 * std::size_t(n);
+        ninf += std::size_t(conflict) &
+                std::size_t((pv[0] == INFINITE_VERTEX4) | (pv[1] == INFINITE_VERTEX4) |
+                            (pv[2] == INFINITE_VERTEX4) | (pv[3] == INFINITE_VERTEX4) |
+                            (pv[4] == INFINITE_VERTEX4));
       }
       mk[n] = std::uint8_t(6 - int(conflict));
       cq[nq] = n;
@@ -241,6 +250,7 @@ void Triangulation4::find_conflicts(Index c0, Index v) {
     nbf += std::size_t(mk[n] == 6);
   }
   num_conflict_ = nq;
+  num_conflict_infinite_ = ninf;
   num_boundary_ = nbf;
   count_static_calls(tested - slow, options_.weighted);
 }
@@ -259,9 +269,10 @@ void Triangulation4::star_conflicts(Index v) {
     std::reverse_copy(free_cells_.end() - std::ptrdiff_t(take), free_cells_.end(),
                       created_.begin());
     free_cells_.resize(free_cells_.size() - take);
-    for (std::size_t i = take; i < nb; ++i) created_[i] = new_cell();
+    // The free list is empty now: the rest are appended, in one go (same slots, same order).
+    if (take < nb) append_cells(nb - take, created_.data() + take);
   }
-  Index* const cells = cells_.data();  // after new_cell(), which may grow the array
+  Index* const cells = cells_.data();  // after append_cells(), which may grow the array
   std::uint8_t* const mk = mark_.data();
   const Index* const bq = boundary_.data();
   std::size_t ninf = 0;

@@ -65,7 +65,7 @@ TEST_CASE("triangulation4 lanes: batched determinants equal the kernel's bit for
                                                         sphere};
   std::vector<delaunay::detail::PowerDets4> power_all{delaunay::detail::power4_dets_sse2, power};
   for (std::uint64_t seed = 1; seed <= 20; ++seed) {
-    for (std::size_t n : {1u, 2u, 3u, 7u, 8u, 13u}) {
+    for (std::size_t n : {1u, 2u, 3u, 7u, 8u, 13u, 33u, 36u}) {
       const Case c = make_case(seed * 31 + n, n);
       const Point4 q = c.pts[seed % 64];
       const double wq = c.wts[seed % 64];

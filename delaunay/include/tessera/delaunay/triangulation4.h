@@ -243,6 +243,8 @@ class Triangulation4 {
   Index walk_exact(const Point4& q, Index start) const;
   bool in_conflict(Index c, Index q) const;
   Index new_cell();
+  /// Appends k cell slots at the end of the array (the free list aside): out[0..k).
+  void append_cells(std::size_t k, Index* out);
   Index start_cell(Index hint) const;
 
   Triangulation4Options options_;
@@ -277,6 +279,7 @@ class Triangulation4 {
   std::vector<Index> created_;   // new cell of boundary_[i]
   std::vector<Index> deferred_;  // facets towards cells found pending or outside when seen
   std::size_t num_conflict_ = 0, num_boundary_ = 0;  // used lengths of conflict_, boundary_
+  std::size_t num_conflict_infinite_ = 0;           // conflict cells with the infinite vertex
   std::vector<Index> removed_vertices_;
   /// One oriented ridge triangle of the cavity boundary (triangulation4_glue.cpp).
   struct GlueOp {
