@@ -213,6 +213,13 @@ ChildReport median_of(const std::vector<Sample>& s) {
 }  // namespace
 
 int bench_delaunay3(int argc, char** argv) {
+  // glibc's mmap threshold is dynamic: freeing a large block raises it. The parent builds and
+  // frees every case's input, so without this the children inherited a raised threshold and a
+  // heap of freed blocks, and a freed temporary of a few MiB (the spatial sort's) stayed resident,
+  // counted in the peak as if live (grid50: 34.7 MiB for ours in the full bench, 29.4 MiB with
+  // --only grid50). Fixed at glibc's initial 128 KiB for the whole run, for both libraries: blocks
+  // above it are mapped and leave the RSS when freed.
+  mallopt(M_MMAP_THRESHOLD, 128 * 1024);
   std::size_t n = 1000000;
   int runs = 3;
   std::string json;
