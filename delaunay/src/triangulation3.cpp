@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <string>
 
 #include "tessera/common/error.h"
@@ -324,6 +325,24 @@ std::vector<Index> Triangulation3::insert_batch_(std::span<const Point3> points,
     static_insphere_eps_ =
         ok ? kp::filter::kInsphereC * w[0] * w[1] * w[2] * ((w[0] * w[0] + w[1] * w[1]) + w[2] * w[2])
            : 0.0;
+    // Small integer input (integer grids: a third of the in-sphere tests are exact zeros): with
+    // integer coordinates of magnitude <= 2^31 and box widths <= 256 = 2^8, every difference is
+    // an exact integer <= 2^8, the lifts <= 3 * 2^16, the 2x2 minors <= 2^17, the 3x3 terms
+    // < 2^27 and the determinant and its partial sums < 36 * 2^41 < 2^53: every operation of
+    // the double evaluation is exact, so its sign is the exact sign, zero included.
+    static_exact_insphere_ = false;
+    if (!is_regular() && static_insphere_eps_ > 0 && hi[0] - lo[0] <= 256 && hi[1] - lo[1] <= 256 &&
+        hi[2] - lo[2] <= 256) {
+      auto integer = [](double x) {
+        return std::fabs(x) <= 0x1p31 && double(static_cast<std::int64_t>(x)) == x;
+      };
+      bool all = true;
+      for (const Point3& q : points_) {
+        all = integer(q.x) && integer(q.y) && integer(q.z);
+        if (!all) break;
+      }
+      static_exact_insphere_ = all;
+    }
     // Power test: the same with Wt >= every |fl(w_i - w_q)| added to the lift bound
     // (kernel: C = 401u, Wt <= kSphere3Hi^2).
     static_power_eps_ = 0;
@@ -343,8 +362,13 @@ std::vector<Index> Triangulation3::insert_batch_(std::span<const Point3> points,
     double& a;
     double& b;
     double& c;
-    ~ClearStatic() { a = b = c = 0; }
-  } clear_static{static_insphere_eps_, static_power_eps_, static_orient_eps_};
+    bool& exact;
+    ~ClearStatic() {
+      a = b = c = 0;
+      exact = false;
+    }
+  } clear_static{static_insphere_eps_, static_power_eps_, static_orient_eps_,
+                 static_exact_insphere_};
   // During the batch only the new vertex's cell is recorded; all vertex -> cell links are
   // rebuilt in one sequential pass at the end (saves four scattered stores per new cell).
   lazy_vertex_cells_ = true;

@@ -140,6 +140,18 @@ Sign Triangulation3::insphere_(const Point3& a, const Point3& b, const Point3& c
   // Stage 0 (batch insertion only): the same determinant against a static bound that holds for
   // every five points of the batch's bounding box (set in insert_batch_): no per-call maxima.
   if (static_insphere_eps_ > 0) {
+    if (static_exact_insphere_) {
+      // Exact in double (insert_batch_): the sign, or the perturbation on an exact zero.
+      const double det = sphere_det<false>(a, b, c, d, e, 0, 0, 0, 0, 0);
+      if (det != 0) return det < 0 ? Sign::POSITIVE : Sign::NEGATIVE;  // insphere is -sign(det)
+      ++counters_.insphere_filter_failures;
+      ++counters_.insphere_perturbed;
+      const Sign y = detail::insphere_perturbation(
+          a, b, c, d, e, [this](const Point3& p, const Point3& q, const Point3& r, const Point3& t) {
+            return orient_(p, q, r, t);
+          });
+      return y != Sign::ZERO ? y : kp::insphere_perturbed(a, b, c, d, e);
+    }
     const int s = static_sphere_sign(a, b, c, d, e, static_insphere_eps_);
     if (s != 0) [[likely]]
       return static_cast<Sign>(s);

@@ -365,6 +365,10 @@ class Triangulation3 {
   double static_insphere_eps_ = 0;
   double static_power_eps_ = 0;  ///< the same for the power test (regular), 0 when unused
   double static_orient_eps_ = 0;  ///< the same for orient3d (detail::orient3d_filter's bound)
+  /// Batch mode only: every vertex slot's coordinates are integers of magnitude <= 2^31 and the
+  /// bounding box is at most 256 wide on every axis, so insphere_'s double determinant is exact
+  /// (see insert_batch_); cleared when the batch ends.
+  bool static_exact_insphere_ = false;
 
   // ---- internal routines (triangulation3.cpp; the predicates and the conflict search in
   // triangulation3_conflict.cpp; the star, hidden points, vertex links in triangulation3_star.cpp)
