@@ -38,6 +38,16 @@ std::vector<WeightedPoint3> weighted(const std::vector<Point3>& p, double max_w,
   for (std::size_t i = 0; i < p.size(); ++i) out[i] = {p[i], w[i]};
   return out;
 }
+
+/// The filters' perturbation (with the kernel's orient3d) equals the kernel's perturbed insphere.
+void require_perturbation_matches(const Point3 (&p)[5]) {
+  const Sign y = tessera::delaunay::detail::insphere_perturbation(
+      p[0], p[1], p[2], p[3], p[4],
+      [](const Point3& a, const Point3& b, const Point3& c, const Point3& d) {
+        return kernel::orient3d(a, b, c, d);
+      });
+  REQUIRE(y == kernel::insphere_perturbed(p[0], p[1], p[2], p[3], p[4]));
+}
 }  // namespace
 
 TEST_CASE("triangulation3 regular: random weights with hidden points") {
@@ -211,12 +221,7 @@ TEST_CASE("triangulation3 filters: small-integer exact path and perturbation mat
     REQUIRE(s == kernel::insphere(p[0], p[1], p[2], p[3], p[4]));
     if (s != Sign::ZERO) continue;
     ++perturbed;
-    const Sign y = tessera::delaunay::detail::insphere_perturbation(
-        p[0], p[1], p[2], p[3], p[4],
-        [](const Point3& a, const Point3& b, const Point3& c, const Point3& d) {
-          return kernel::orient3d(a, b, c, d);
-        });
-    REQUIRE(y == kernel::insphere_perturbed(p[0], p[1], p[2], p[3], p[4]));
+    require_perturbation_matches(p);
   }
   CHECK(perturbed > 100);
 }
@@ -282,12 +287,7 @@ TEST_CASE("triangulation3 filters: small-integer paths on near-integer input mat
     }
     if (ks != Sign::ZERO) continue;
     ++perturbed;
-    const Sign y = tessera::delaunay::detail::insphere_perturbation(
-        p[0], p[1], p[2], p[3], p[4],
-        [](const Point3& a, const Point3& b, const Point3& c, const Point3& d) {
-          return kernel::orient3d(a, b, c, d);
-        });
-    REQUIRE(y == kernel::insphere_perturbed(p[0], p[1], p[2], p[3], p[4]));
+    require_perturbation_matches(p);
   }
   MESSAGE("small orient ", small_orient, ", small insphere ", small_sphere, ", perturbed ",
           perturbed, " of ", n);
