@@ -8,7 +8,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstdint>
 #include <string>
 
 #include "tessera/common/error.h"
@@ -333,15 +332,10 @@ std::vector<Index> Triangulation3::insert_batch_(std::span<const Point3> points,
     static_exact_insphere_ = false;
     if (!is_regular() && static_insphere_eps_ > 0 && hi[0] - lo[0] <= 256 && hi[1] - lo[1] <= 256 &&
         hi[2] - lo[2] <= 256) {
-      auto integer = [](double x) {
-        return std::fabs(x) <= 0x1p31 && double(static_cast<std::int64_t>(x)) == x;
-      };
-      bool all = true;
-      for (const Point3& q : points_) {
-        all = integer(q.x) && integer(q.y) && integer(q.z);
-        if (!all) break;
-      }
-      static_exact_insphere_ = all;
+      static_exact_insphere_ = std::all_of(points_.begin(), points_.end(), [](const Point3& q) {
+        return detail::small_integer_coordinate(q.x) && detail::small_integer_coordinate(q.y) &&
+               detail::small_integer_coordinate(q.z);
+      });
     }
     // Power test: the same with Wt >= every |fl(w_i - w_q)| added to the lift bound
     // (kernel: C = 401u, Wt <= kSphere3Hi^2).

@@ -110,6 +110,16 @@ template <bool W>
   return int(det < -eps) - int(det > eps);  // power_test3 is -sign(det)
 }
 
+/// insphere_ on five points whose in-sphere determinant is exactly zero: the perturbation (the
+/// filters' form, then the kernel's when it cannot decide).
+template <class Orient>
+Sign insphere_zero(const Point3& a, const Point3& b, const Point3& c, const Point3& d,
+                   const Point3& e, Triangulation3Stats& cnt, Orient&& orient) {
+  ++cnt.insphere_perturbed;
+  const Sign y = detail::insphere_perturbation(a, b, c, d, e, orient);
+  return y != Sign::ZERO ? y : kp::insphere_perturbed(a, b, c, d, e);
+}
+
 /// The slow part of insphere_ (out of line): the tighter in-line filter with Shewchuk's
 /// permanent (nearly cospherical input), the small-integer exact path, the kernel's exact stage.
 template <class Orient>
@@ -128,15 +138,16 @@ template <class Orient>
   }
   ++cnt.insphere_filter_failures;
   if (x != Sign::ZERO) return x;
-  ++cnt.insphere_perturbed;
-  const Sign y = detail::insphere_perturbation(a, b, c, d, e, orient);
-  return y != Sign::ZERO ? y : kp::insphere_perturbed(a, b, c, d, e);
+  return insphere_zero(a, b, c, d, e, cnt, orient);
 }
 }  // namespace
 
 Sign Triangulation3::insphere_(const Point3& a, const Point3& b, const Point3& c, const Point3& d,
                                const Point3& e) const {
   ++counters_.insphere_calls;
+  auto orient = [this](const Point3& p, const Point3& q, const Point3& r, const Point3& t) {
+    return orient_(p, q, r, t);
+  };
   // Stage 0 (batch insertion only): the same determinant against a static bound that holds for
   // every five points of the batch's bounding box (set in insert_batch_): no per-call maxima.
   if (static_insphere_eps_ > 0) {
@@ -145,12 +156,7 @@ Sign Triangulation3::insphere_(const Point3& a, const Point3& b, const Point3& c
       const double det = sphere_det<false>(a, b, c, d, e, 0, 0, 0, 0, 0);
       if (det != 0) return det < 0 ? Sign::POSITIVE : Sign::NEGATIVE;  // insphere is -sign(det)
       ++counters_.insphere_filter_failures;
-      ++counters_.insphere_perturbed;
-      const Sign y = detail::insphere_perturbation(
-          a, b, c, d, e, [this](const Point3& p, const Point3& q, const Point3& r, const Point3& t) {
-            return orient_(p, q, r, t);
-          });
-      return y != Sign::ZERO ? y : kp::insphere_perturbed(a, b, c, d, e);
+      return insphere_zero(a, b, c, d, e, counters_, orient);
     }
     const int s = static_sphere_sign(a, b, c, d, e, static_insphere_eps_);
     if (s != 0) [[likely]]
@@ -162,10 +168,7 @@ Sign Triangulation3::insphere_(const Point3& a, const Point3& b, const Point3& c
   const int s0 = kp::filter::decide(fv.det, fv.eps, fv.ok);
   if (s0 != 0) [[likely]]
     return static_cast<Sign>(-s0);
-  return insphere_slow(a, b, c, d, e, counters_,
-                       [this](const Point3& p, const Point3& q, const Point3& r, const Point3& t) {
-                         return orient_(p, q, r, t);
-                       });
+  return insphere_slow(a, b, c, d, e, counters_, orient);
 }
 
 // ---- conflict test (anatomy.h, "Conflict") ---------------------------------------------------

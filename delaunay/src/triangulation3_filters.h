@@ -192,6 +192,12 @@ inline Sign power_filter(const Point3& a, double wa, const Point3& b, double wb,
 // determinant of the rounded differences is then not the exact one (regression test in
 // tests/delaunay/test_triangulation3_regular.cpp).
 
+/// True when x is an integer of magnitude < 2^31 (the cast is evaluated only in int32's range:
+/// no UB; 2^31 itself is refused, as by the SSE2 test below).
+inline bool small_integer_coordinate(double x) {
+  return std::fabs(x) < 0x1p31 && double(static_cast<std::int32_t>(x)) == x;
+}
+
 /// True when every coordinate of the N points is an integer of magnitude <= 2^31 and every
 /// coordinate difference to the last point is at most `limit` in magnitude; then every such
 /// difference is an exact integer (a difference of two integers below 2^52 is exact). Checking
@@ -221,9 +227,7 @@ inline bool small_integer_points(const Point3* const (&p)[N], double limit) {
   }
   return _mm_movemask_pd(ok) == 3;
 #else
-  auto integer = [](double x) {  // the cast is evaluated only in range (no UB)
-    return std::fabs(x) <= 0x1p31 && double(static_cast<std::int32_t>(x)) == x;
-  };
+  const auto integer = small_integer_coordinate;
   if (!(integer(o.x) && integer(o.y) && integer(o.z))) return false;
   for (int i = 0; i + 1 < N; ++i) {
     const Point3& q = *p[i];

@@ -372,6 +372,25 @@ bool perturbed_fixed3(const Point3* const* p, int& result) {
   return true;
 }
 
+/// The fixed-width stage of insphere_perturbed / power_test3_perturbed (w null: in-sphere): true
+/// with `out` set when it decides, the perturbation included (weights never enter it).
+bool fixed_perturbed3(const Point3* const* p, const double* const* w, bool* perturbed,
+                      Sign& out) {
+  int sg = 0;
+  if (!fixed::sphere3(p, w, sg)) return false;
+  if (sg != 0) {
+    if (perturbed) *perturbed = false;
+    out = to_sign(-sg);
+    return true;
+  }
+  // exact zero (cospherical): the perturbation on fixed-width orientations when in range
+  int r = 0;
+  if (!perturbed_fixed3(p, r)) return false;
+  if (perturbed) *perturbed = true;
+  out = to_sign(r);
+  return true;
+}
+
 }  // namespace
 
 // ---- 3D
@@ -392,17 +411,7 @@ Sign insphere(const Point3& a, const Point3& b, const Point3& c, const Point3& d
 Sign insphere_perturbed(const Point3& a, const Point3& b, const Point3& c, const Point3& d,
                         const Point3& e, bool* perturbed) {
   const Point3* p[] = {&a, &b, &c, &d, &e};
-  if (int sg = 0; fixed::sphere3(p, nullptr, sg)) {
-    if (sg != 0) {
-      if (perturbed) *perturbed = false;
-      return to_sign(-sg);
-    }
-    // exact zero (cospherical): the perturbation on fixed-width orientations when in range
-    if (int r = 0; perturbed_fixed3(p, r)) {
-      if (perturbed) *perturbed = true;
-      return to_sign(r);
-    }
-  }
+  if (Sign out; fixed_perturbed3(p, nullptr, perturbed, out)) return out;
   return lifted_predicate("insphere_perturbed", p, nullptr, true, perturbed);
 }
 
@@ -419,16 +428,7 @@ Sign power_test3_perturbed(const WeightedPoint3& a, const WeightedPoint3& b,
                            const WeightedPoint3& e, bool* perturbed) {
   const Point3* p[] = {&a.p, &b.p, &c.p, &d.p, &e.p};
   const double* w[] = {&a.w, &b.w, &c.w, &d.w, &e.w};
-  if (int sg = 0; fixed::sphere3(p, w, sg)) {
-    if (sg != 0) {
-      if (perturbed) *perturbed = false;
-      return to_sign(-sg);
-    }
-    if (int r = 0; perturbed_fixed3(p, r)) {  // as in insphere_perturbed (weights do not enter)
-      if (perturbed) *perturbed = true;
-      return to_sign(r);
-    }
-  }
+  if (Sign out; fixed_perturbed3(p, w, perturbed, out)) return out;
   return lifted_predicate("power_test3_perturbed", p, w, true, perturbed);
 }
 

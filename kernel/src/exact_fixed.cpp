@@ -224,16 +224,20 @@ __extension__ typedef __int128 i128;
   return fx_resize<5>(fx_mul(lf, t));
 }
 
+/// v as an int64 when |v| < 2^62: the high limb is the sign extension of the low one.
+[[gnu::always_inline]] inline bool narrow62(const Fx<2>& v, std::int64_t& out) {
+  const std::int64_t lo = std::int64_t(v.w[0]);
+  if (v.w[1] != (lo < 0 ? ~std::uint64_t(0) : 0)) return false;
+  if (lo >= (std::int64_t(1) << 62) || lo <= -(std::int64_t(1) << 62)) return false;
+  out = lo;
+  return true;
+}
+
 bool fixed_sphere3_narrow(const Fx<2> (&x)[5][3], int& sign) {
   std::int64_t q[4][3];
   for (int i = 0; i < 4; ++i)
-    for (int k = 0; k < 3; ++k) {
-      const std::int64_t lo = std::int64_t(x[i][k].w[0]);
-      // fits iff the high limb is the sign extension of the low one and |lo| < 2^62
-      if (x[i][k].w[1] != (lo < 0 ? ~std::uint64_t(0) : 0)) return false;
-      if (lo >= (std::int64_t(1) << 62) || lo <= -(std::int64_t(1) << 62)) return false;
-      q[i][k] = lo;
-    }
+    for (int k = 0; k < 3; ++k)
+      if (!narrow62(x[i][k], q[i][k])) return false;
   const std::int64_t *a = q[0], *b = q[1], *c = q[2], *d = q[3];
   auto minor = [](const std::int64_t* r, const std::int64_t* t) {  // r_x t_y - t_x r_y
     return i128(r[0]) * t[1] - i128(t[0]) * r[1];
@@ -261,12 +265,8 @@ bool fixed_sphere3_narrow(const Fx<2> (&x)[5][3], int& sign) {
 bool fixed_orient3d_narrow(const Fx<2> (&x)[4][3], int& sign) {
   std::int64_t q[4][3];
   for (int i = 1; i < 4; ++i)
-    for (int k = 0; k < 3; ++k) {
-      const std::int64_t lo = std::int64_t(x[i][k].w[0]);
-      if (x[i][k].w[1] != (lo < 0 ? ~std::uint64_t(0) : 0)) return false;
-      if (lo >= (std::int64_t(1) << 62) || lo <= -(std::int64_t(1) << 62)) return false;
-      q[i][k] = lo;
-    }
+    for (int k = 0; k < 3; ++k)
+      if (!narrow62(x[i][k], q[i][k])) return false;
   const i128 m1 = i128(q[2][1]) * q[3][2] - i128(q[2][2]) * q[3][1];
   const i128 m2 = i128(q[1][1]) * q[3][2] - i128(q[1][2]) * q[3][1];
   const i128 m3 = i128(q[1][1]) * q[2][2] - i128(q[1][2]) * q[2][1];
