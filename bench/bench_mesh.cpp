@@ -4,7 +4,8 @@
 // Surface: CGAL::make_surface_mesh with Surface_mesh_default_criteria_3(angle 30, size s,
 // distance s/10) and Manifold_tag vs refine::mesh_domain(surface_only). With --volume: CGAL
 // make_mesh_3 without optimizers (facet angle 30, size s, distance s/10, radius-edge 2, cell size
-// s) vs refine::mesh_domain. Reports CPU time, vertices, topology and min angle; medians of --runs.
+// s) vs refine::mesh_domain. Reports CPU time, vertices, topology and min angle; medians of --runs
+// (the min-angle columns are those of the median-time run, plus the range over CGAL's runs).
 // Labeled image rows (volume only): a synthetic 100^3 image with three nested labels (a ball of
 // label 1 holding two disjoint balls of labels 2 and 3, spacing 1), CGAL
 // Labeled_mesh_domain_3::create_labeled_image_mesh_domain on a CGAL::Image_3 built from the same
@@ -406,13 +407,23 @@ void row(const std::string& kind, const std::string& name, double size, int runs
     a.push_back(ours_fn());
     b.push_back(cgal_fn());
   }
+  // CGAL's make_surface_mesh seeds its initial points from the clock (CGAL::Random()), so its
+  // vertex count and minimum angle change from run to run: every run's minimum angle is kept, and
+  // the comparison is also made against the median over CGAL's runs.
+  std::vector<double> ang_us, ang_cg;
+  for (const Run& r : a) ang_us.push_back(r.stats.min_facet_angle_deg);
+  for (const Run& r : b) ang_cg.push_back(r.stats.min_facet_angle_deg);
+  std::vector<double> sorted_cg = ang_cg;
+  std::sort(sorted_cg.begin(), sorted_cg.end());
+  const double cg_median = sorted_cg[sorted_cg.size() / 2];
   const Run us = median(a), them = median(b);
   const double tr = us.seconds / them.seconds, vr = double(us.vertices) / double(them.vertices);
-  std::printf("%-12s %7.4g | %8.3f %8.3f %6.2f | %8zu %8zu %6.2f | %9zu %9zu | %2d/%-6ld %2d/%-6ld | %7.2f %7.2f | %6.2f %6.2f\n",
+  std::printf("%-12s %7.4g | %8.3f %8.3f %6.2f | %8zu %8zu %6.2f | %9zu %9zu | %2d/%-6ld %2d/%-6ld | %7.2f %7.2f %5.2f-%5.2f | %6.2f %6.2f\n",
               name.c_str(), size, us.seconds, them.seconds, tr, us.vertices, them.vertices, vr, us.cells,
               them.cells, us.stats.components, us.stats.euler_characteristic, them.stats.components,
               them.stats.euler_characteristic, us.stats.min_facet_angle_deg, them.stats.min_facet_angle_deg,
-              us.cells ? us.min_dihedral_deg : 0.0, them.cells ? them.min_dihedral_deg : 0.0);
+              sorted_cg.front(), sorted_cg.back(), us.cells ? us.min_dihedral_deg : 0.0,
+              them.cells ? them.min_dihedral_deg : 0.0);
   std::fflush(stdout);
   cases.push_back({{"kind", kind},
                    {"surface", name},
@@ -424,6 +435,9 @@ void row(const std::string& kind, const std::string& name, double size, int runs
                    {"same_topology", us.stats.components == them.stats.components &&
                                          us.stats.euler_characteristic == them.stats.euler_characteristic},
                    {"min_angle_not_worse", us.stats.min_facet_angle_deg >= them.stats.min_facet_angle_deg},
+                   {"tessera_min_facet_angle_deg_runs", ang_us},
+                   {"cgal_min_facet_angle_deg_runs", ang_cg},
+                   {"min_angle_not_worse_than_cgal_median", us.stats.min_facet_angle_deg >= cg_median},
                    {"min_dihedral_not_worse", us.min_dihedral_deg >= them.min_dihedral_deg}});
 }
 
@@ -491,9 +505,9 @@ int bench_mesh(int argc, char** argv) {
   std::printf("mesh (%s): median of %d runs, CPU seconds; time ratio = tessera / CGAL (target <= 0.5)\n",
               volume ? "volume, CGAL make_mesh_3 without optimizers" : "surface, CGAL make_surface_mesh (implicit) / make_mesh_3 facets only (polyhedra)",
               runs);
-  std::printf("%-12s %7s | %8s %8s %6s | %8s %8s %6s | %9s %9s | %9s %9s | %7s %7s | %6s %6s\n", "case", "size",
+  std::printf("%-12s %7s | %8s %8s %6s | %8s %8s %6s | %9s %9s | %9s %9s | %7s %7s %11s | %6s %6s\n", "case", "size",
               "t_ours", "t_cgal", "ratio", "V_ours", "V_cgal", "ratio", "C_ours", "C_cgal", "chi ours", "chi cgal",
-              "ang_us", "ang_cg", "dih_us", "dih_cg");
+              "ang_us", "ang_cg", "cg_runs_range", "dih_us", "dih_cg");
   nlohmann::json j;
   j["benchmark"] = "mesh";
   j["mode"] = volume ? "volume" : "surface";
