@@ -5,7 +5,8 @@
 // distance s/10) and Manifold_tag vs refine::mesh_domain(surface_only). With --volume: CGAL
 // make_mesh_3 without optimizers (facet angle 30, size s, distance s/10, radius-edge 2, cell size
 // s) vs refine::mesh_domain. Reports CPU time, vertices, topology and min angle; medians of --runs
-// (the min-angle columns are those of the median-time run, plus the range over CGAL's runs).
+// (the min-angle columns are those of the median-time run, plus the range over CGAL's runs, and
+// the percentage of surface triangles with a smallest angle below 31 degrees: the near-bound tail).
 // Labeled image rows (volume only): a synthetic 100^3 image with three nested labels (a ball of
 // label 1 holding two disjoint balls of labels 2 and 3, spacing 1), CGAL
 // Labeled_mesh_domain_3::create_labeled_image_mesh_domain on a CGAL::Image_3 built from the same
@@ -81,7 +82,28 @@ struct Run {
   std::size_t cells = 0;
   double setup_seconds = 0;  ///< ours: oracle construction (validation, indexing), part of `seconds`
   double min_dihedral_deg = 180, max_dihedral_deg = 0;  ///< over the output cells (volume runs)
+  /// Fraction of the surface triangles whose smallest angle is below 31 degrees: the tail just
+  /// above the 30-degree bound, of which the mesh's minimum angle is one extreme sample.
+  double below31 = 0;
 };
+
+// Smallest angle of triangle abc, degrees (atan2 of |u x v| and u.v at each corner).
+double smallest_angle_deg(const tessera::Point3& a, const tessera::Point3& b, const tessera::Point3& c) {
+  auto at = [](const tessera::Point3& o, const tessera::Point3& p, const tessera::Point3& q) {
+    const tessera::Point3 u = p - o, v = q - o;
+    return std::atan2(norm(cross(u, v)), dot(u, v));
+  };
+  return std::min({at(a, b, c), at(b, c, a), at(c, a, b)}) * 180.0 / M_PI;
+}
+
+// Topology and angle statistics of an output surface.
+void measure_surface(const tessera::TriangleSurface& s, Run& r) {
+  r.stats = tessera::refine::surface_topology(s);
+  std::size_t low = 0;
+  for (const auto& t : s.triangles)
+    low += smallest_angle_deg(s.vertices[t[0]], s.vertices[t[1]], s.vertices[t[2]]) < 31.0;
+  r.below31 = s.triangles.empty() ? 0.0 : double(low) / double(s.triangles.size());
+}
 
 // The six dihedral angles of tetrahedron abcd, folded into [min, max] (degrees); the same code
 // measures both meshers' cells.
@@ -174,7 +196,7 @@ Run cgal_surface(const tessera::oracles::CatalogSurface& cs, double size) {
   r.seconds = cpu_seconds() - t0;
   std::vector<SmTr::Facet> facets(c2t3.facets_begin(), c2t3.facets_end());
   const auto s = to_surface<SmTr>(facets);
-  r.stats = tessera::refine::surface_topology(s);
+  measure_surface(s, r);
   r.vertices = tr.number_of_vertices();
   return r;
 }
@@ -203,7 +225,7 @@ Run cgal_volume(const tessera::oracles::CatalogSurface& cs, double size) {
   r.seconds = cpu_seconds() - t0;
   std::vector<MTr::Facet> facets(c3t3.facets_in_complex_begin(), c3t3.facets_in_complex_end());
   const auto s = to_surface<MTr>(facets);
-  r.stats = tessera::refine::surface_topology(s);
+  measure_surface(s, r);
   r.vertices = c3t3.triangulation().number_of_vertices();
   r.cells = c3t3.number_of_cells_in_complex();
   cgal_dihedrals(c3t3, r);
@@ -256,7 +278,7 @@ Run cgal_image(const tessera::LabelImage& li, double size) {
   MC3t3 c3t3 = CGAL::make_mesh_3<MC3t3>(domain, criteria, params::no_perturb(), params::no_exude());
   r.seconds = cpu_seconds() - t0;
   std::vector<MTr::Facet> facets(c3t3.facets_in_complex_begin(), c3t3.facets_in_complex_end());
-  r.stats = tessera::refine::surface_topology(to_surface<MTr>(facets));
+  measure_surface(to_surface<MTr>(facets), r);
   r.vertices = c3t3.triangulation().number_of_vertices();
   r.cells = c3t3.number_of_cells_in_complex();
   cgal_dihedrals(c3t3, r);
@@ -294,7 +316,7 @@ Run cgal_polyhedron(const tessera::TriangleSurface& ts, double size, bool volume
   }
   r.seconds = cpu_seconds() - t0;
   std::vector<PTr::Facet> facets(c3t3.facets_in_complex_begin(), c3t3.facets_in_complex_end());
-  r.stats = tessera::refine::surface_topology(to_surface<PTr>(facets));
+  measure_surface(to_surface<PTr>(facets), r);
   r.vertices = volume ? c3t3.triangulation().number_of_vertices() : r.stats.vertices;
   r.cells = volume ? c3t3.number_of_cells_in_complex() : 0;
   if (volume) cgal_dihedrals(c3t3, r);
@@ -330,7 +352,7 @@ Run ours_image(const tessera::LabelImage& li, double size, bool trilinear) {
   r.setup_seconds = cpu_seconds() - t0;
   const auto res = tessera::refine::mesh_domain(oracle, our_options(size, true));
   r.seconds = cpu_seconds() - t0;
-  r.stats = tessera::refine::surface_topology(res.surface);
+  measure_surface(res.surface, r);
   r.vertices = res.volume.vertices.size();
   r.cells = res.volume.tets.size();
   our_dihedrals(res.volume, r);
@@ -346,7 +368,7 @@ Run ours_polyhedron(const tessera::TriangleSurface& ts, double size, bool volume
   r.setup_seconds = cpu_seconds() - t0;
   const auto res = tessera::refine::mesh_domain(oracle, our_options(size, volume));
   r.seconds = cpu_seconds() - t0;
-  r.stats = tessera::refine::surface_topology(res.surface);
+  measure_surface(res.surface, r);
   r.vertices = volume ? res.volume.vertices.size() : r.stats.vertices;
   r.cells = res.volume.tets.size();
   our_dihedrals(res.volume, r);
@@ -366,7 +388,7 @@ Run ours(const tessera::oracles::CatalogSurface& cs, double size, bool volume) {
   const auto oracle = tessera::oracles::ImplicitOracle::from_catalog(cs.name, io);
   const auto res = tessera::refine::mesh_domain(oracle, opt);
   r.seconds = cpu_seconds() - t0;
-  r.stats = tessera::refine::surface_topology(res.surface);
+  measure_surface(res.surface, r);
   r.vertices = volume ? res.volume.vertices.size() : r.stats.vertices;
   r.cells = res.volume.tets.size();
   our_dihedrals(res.volume, r);
@@ -388,6 +410,7 @@ nlohmann::json to_json(const Run& r) {
           {"euler_characteristic", r.stats.euler_characteristic},
           {"manifold", r.stats.manifold},
           {"min_facet_angle_deg", r.stats.min_facet_angle_deg},
+          {"facets_below_31_deg_fraction", r.below31},
           {"min_dihedral_deg", r.min_dihedral_deg},
           {"max_dihedral_deg", r.max_dihedral_deg}};
 }
@@ -418,11 +441,11 @@ void row(const std::string& kind, const std::string& name, double size, int runs
   const double cg_median = sorted_cg[sorted_cg.size() / 2];
   const Run us = median(a), them = median(b);
   const double tr = us.seconds / them.seconds, vr = double(us.vertices) / double(them.vertices);
-  std::printf("%-12s %7.4g | %8.3f %8.3f %6.2f | %8zu %8zu %6.2f | %9zu %9zu | %2d/%-6ld %2d/%-6ld | %7.2f %7.2f %5.2f-%5.2f | %6.2f %6.2f\n",
+  std::printf("%-12s %7.4g | %8.3f %8.3f %6.2f | %8zu %8zu %6.2f | %9zu %9zu | %2d/%-6ld %2d/%-6ld | %7.2f %7.2f %5.2f-%5.2f %6.3f %6.3f | %6.2f %6.2f\n",
               name.c_str(), size, us.seconds, them.seconds, tr, us.vertices, them.vertices, vr, us.cells,
               them.cells, us.stats.components, us.stats.euler_characteristic, them.stats.components,
               them.stats.euler_characteristic, us.stats.min_facet_angle_deg, them.stats.min_facet_angle_deg,
-              sorted_cg.front(), sorted_cg.back(), us.cells ? us.min_dihedral_deg : 0.0,
+              sorted_cg.front(), sorted_cg.back(), 100 * us.below31, 100 * them.below31, us.cells ? us.min_dihedral_deg : 0.0,
               them.cells ? them.min_dihedral_deg : 0.0);
   std::fflush(stdout);
   cases.push_back({{"kind", kind},
@@ -505,9 +528,9 @@ int bench_mesh(int argc, char** argv) {
   std::printf("mesh (%s): median of %d runs, CPU seconds; time ratio = tessera / CGAL (target <= 0.5)\n",
               volume ? "volume, CGAL make_mesh_3 without optimizers" : "surface, CGAL make_surface_mesh (implicit) / make_mesh_3 facets only (polyhedra)",
               runs);
-  std::printf("%-12s %7s | %8s %8s %6s | %8s %8s %6s | %9s %9s | %9s %9s | %7s %7s %11s | %6s %6s\n", "case", "size",
+  std::printf("%-12s %7s | %8s %8s %6s | %8s %8s %6s | %9s %9s | %9s %9s | %7s %7s %11s %6s %6s | %6s %6s\n", "case", "size",
               "t_ours", "t_cgal", "ratio", "V_ours", "V_cgal", "ratio", "C_ours", "C_cgal", "chi ours", "chi cgal",
-              "ang_us", "ang_cg", "cg_runs_range", "dih_us", "dih_cg");
+              "ang_us", "ang_cg", "cg_runs_range", "<31%us", "<31%cg", "dih_us", "dih_cg");
   nlohmann::json j;
   j["benchmark"] = "mesh";
   j["mode"] = volume ? "volume" : "surface";
