@@ -181,13 +181,6 @@ int main(int argc, char** argv) {
   app.add_option("--out", o.out, "write vertices and cells (.cells or .txt)");
   app.add_option("--stats-json", o.stats_json, "write statistics as JSON");
   app.add_flag("--quiet", o.quiet, "no progress messages");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "tessera-delaunay: error: %s\n", e.what());
-    return tools::kBadInput;
-  }
+  if (const auto status = tools::parse_command_line(app, argc, argv, "tessera-delaunay")) return *status;
   return tools::run_tool("tessera-delaunay", [&] { return run(o); });
 }

@@ -327,13 +327,6 @@ int main(int argc, char** argv) {
   app.add_option("--out", o.out, "output mesh (.mesh .vtu .msh; surfaces also .off .obj .ply .stl)");
   app.add_option("--stats-json", o.stats_json, "write statistics as JSON");
   app.add_flag("--quiet", o.quiet, "no progress on stderr");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "tessera-mesh: error: %s\n", e.what());
-    return tools::kBadInput;
-  }
+  if (const auto status = tools::parse_command_line(app, argc, argv, "tessera-mesh")) return *status;
   return tools::run_tool("tessera-mesh", [&] { return run(o); });
 }

@@ -23,14 +23,7 @@ int main(int argc, char** argv) {
   app.add_option("--stats-json", stats_json, "write the quality keys as JSON");
   app.add_option("--histogram", histogram, "write an SVG histogram of the dihedral angles");
   app.add_flag("--quiet", quiet, "print nothing on stdout");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "tessera-quality: error: %s\n", e.what());
-    return tools::kBadInput;
-  }
+  if (const auto status = tools::parse_command_line(app, argc, argv, "tessera-quality")) return *status;
   return tools::run_tool("tessera-quality", [&] {
     Timer t;
     const TetMesh mesh = io::read_tet_mesh(file);

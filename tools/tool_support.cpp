@@ -28,6 +28,18 @@ int run_tool(const char* tool, const std::function<int()>& body) {
   }
 }
 
+std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv, const char* tool) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "%s: error: %s\n", tool, e.what());
+    return int(kBadInput);
+  }
+  return std::nullopt;
+}
+
 nlohmann::json predicate_stats_json() {
   nlohmann::json j = nlohmann::json::object();
   for (int i = 0; i < int(kernel::PredicateId::count); ++i) {

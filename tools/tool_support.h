@@ -5,7 +5,10 @@
 /// algorithm lives here (design guide, "tools/ holds no algorithm").
 
 #include <functional>
+#include <optional>
 #include <string>
+
+#include <CLI/CLI.hpp>
 
 #include <nlohmann/json.hpp>
 
@@ -22,6 +25,11 @@ struct UsageError : std::runtime_error {
 /// Runs `body`, mapping exceptions to the exit-code contract with a one-line message on stderr
 /// prefixed by the tool name: InvalidInput / UsageError -> 2, anything else -> 1.
 int run_tool(const char* tool, const std::function<int()>& body);
+
+/// Parses the command line with `app`. Returns nothing when the tool should run; otherwise the
+/// exit status: 0 after --help (printed by CLI11), kBadInput after a parse error, reported on
+/// stderr as "<tool>: error: <what>".
+std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv, const char* tool);
 
 /// Per-predicate counters as JSON: {"orient3d": {"calls":..,"filter_failures":..,"exact":..,
 /// "perturbed":..}, ...}, predicates with zero calls omitted.
