@@ -142,31 +142,27 @@ Index Triangulation4::new_cell() {
     return c;
   }
   const Index c = Index(cells_.size() / 10);
-  // Neighbour references 5 * c + f stay below NONE.
+  // Neighbour references 5 * c + f stay below 2^31 (the conflict search marks use the top bit).
   TESSERA_ASSERT_MSG(c < Index(0x80000000u / 5), "Triangulation4: cell index overflow");
   if (cells_.size() == cells_.capacity()) {
     // Grow by a quarter rather than doubling: this array is most of the memory.
     const std::size_t more = cells_.size() / 40 + 64;
     cells_.reserve(cells_.size() + 10 * more);
-    mark_.reserve(mark_.size() + more);
   }
   cells_.resize(cells_.size() + 10, NONE);
-  mark_.push_back(0);
   return c;
 }
 
 void Triangulation4::append_cells(std::size_t k, Index* out) {
   const std::size_t c0 = cells_.size() / 10;
-  // Neighbour references 5 * c + f stay below NONE.
+  // Neighbour references 5 * c + f stay below 2^31 (the conflict search marks use the top bit).
   TESSERA_ASSERT_MSG(c0 + k <= std::size_t(0x80000000u / 5), "Triangulation4: cell index overflow");
   if (cells_.size() + 10 * k > cells_.capacity()) {
     // Grow by a quarter rather than doubling: this array is most of the memory.
     const std::size_t more = std::max(cells_.size() / 40 + 64, k);
     cells_.reserve(cells_.size() + 10 * more);
-    mark_.reserve(mark_.size() + more);
   }
   cells_.resize(cells_.size() + 10 * k, NONE);
-  mark_.resize(mark_.size() + k, 0);
   for (std::size_t i = 0; i < k; ++i) out[i] = Index(c0 + i);
 }
 
@@ -261,7 +257,6 @@ void Triangulation4::insert(std::span<const Point4> points, std::span<const doub
   // doubling of the largest array at its peak.
   if (!built_ || num_live_ < n) {
     cells_.reserve(cells_.size() + 10 * (32 * n + 64));
-    mark_.reserve(mark_.size() + 32 * n + 64);
   }
   pts_.reserve(base + n);
   vertex_cell_.reserve(base + n);

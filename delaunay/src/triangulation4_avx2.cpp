@@ -7,6 +7,7 @@
 /// each lane runs the kernel's SSE2 sequence. Nothing here is inline code shared with other files
 /// (the vector type has internal linkage; no C++ library code is used).
 
+#include "triangulation4_glue_lanes.h"
 #include "triangulation4_lanes.h"
 
 #if defined(__AVX2__)
@@ -43,7 +44,14 @@ struct V4 {
   friend V4 operator*(V4 a, V4 b) { return {_mm256_mul_pd(a.v, b.v)}; }
 };
 
+using U8 = Index __attribute__((vector_size(32)));  // 8 lanes of the gluing arithmetic
+
 }  // namespace
+
+void glue_ridges4_avx2(const Index* lid, const Index* fac, const Index* ids, std::size_t n,
+                       std::size_t stride, Index* entry, Index* ref, Index* slot) {
+  lanes::glue_ridges<U8>(lid, fac, ids, n, stride, entry, ref, slot);
+}
 
 void sphere4_dets_avx2(const Index* cells, const double* pts, const Index* ns, std::size_t k,
                        const double* q, double* det) {

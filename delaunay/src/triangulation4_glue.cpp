@@ -13,11 +13,14 @@
 /// +-(v, T) with T's vertices in ascending order of their local ids (s0 < s1 < s2), the two new
 /// cells on the same T get opposite signs, so a triangle of sign + can be entered at (s0, s1, s2)
 /// and one of sign - at (s0, s2, s1), and each finds its neighbour at the other entry. The
-/// boundary vertices get small local ids first (one pass over the occurrences, against stamped
-/// per-vertex tags; the first occurrence of a vertex, about one in sixteen, is the only branch).
-/// Every entry read was written by the same insertion: no clearing, no search.
+/// boundary vertices get small local ids first, while star_conflicts() writes the new cells (one
+/// pass over the occurrences, against stamped per-vertex tags; the first occurrence of a vertex,
+/// about one in sixteen, is the only branch). Every entry read was written by the same
+/// insertion: no clearing, no search.
 /// - Up to kCubeMax boundary vertices (about 99 cavities in 100 on uniform points): one table of
-///   all oriented triangles of local ids (L1-resident for typical sizes).
+///   all oriented triangles of local ids (L1-resident for typical sizes). The entries of every
+///   new cell's four triangles are computed several cells per vector operation
+///   (triangulation4_glue_lanes.h), then written and read back by scalar code.
 /// - Up to kDenseMax: the triangles are bucketed by s0 (counting sort) and each bucket uses an
 ///   nl x nl matrix (L1-resident).
 /// - Beyond (huge cavities of degenerate input): ridge walks. From the conflict cell under F,
@@ -29,14 +32,13 @@
 
 #include "tessera/common/error.h"
 #include "tessera/delaunay/triangulation4.h"
+#include "triangulation4_glue_lanes.h"
 
 namespace tessera::delaunay {
 
 namespace {
 
-/// kOthers[f]: the four local vertices other than f, ascending.
-constexpr int kOthers[5][4] = {
-    {1, 2, 3, 4}, {0, 2, 3, 4}, {0, 1, 3, 4}, {0, 1, 2, 4}, {0, 1, 2, 3}};
+using detail::kOthers;
 
 /// Largest number of boundary vertices matched with the table of all oriented triangles
 /// (2 C(64, 3) 32-bit entries, each the neighbour reference itself: 326 KiB, 56 KiB for a typical
@@ -55,25 +57,6 @@ struct Binomials {
   }
 };
 constexpr Binomials kBinom;
-
-/// kPermParity[q0 + 4 q1 + 16 q2]: parity of the permutation (q0 q1 q2 q3) of 0..3 (q3 is the
-/// missing one), i.e. of its inversions.
-struct PermParity {
-  unsigned char v[64];
-  constexpr PermParity() : v() {
-    for (int k = 0; k < 64; ++k) {
-      const int q[3] = {k & 3, (k >> 2) & 3, (k >> 4) & 3};
-      const int q3 = 6 - q[0] - q[1] - q[2];
-      const int a[4] = {q[0], q[1], q[2], q3};
-      int inv = 0;
-      for (int x = 0; x < 4; ++x)
-        for (int y = x + 1; y < 4; ++y) inv += a[x] > a[y];
-      v[k] = static_cast<unsigned char>(inv & 1);
-    }
-  }
-  constexpr unsigned operator[](Index k) const { return v[k]; }
-};
-constexpr PermParity kPermParity;
 
 /// Largest number of boundary vertices matched with bucketed nl x nl matrices (nl^2 < 2^16:
 /// 16-bit matrix keys).
@@ -135,98 +118,39 @@ inline Index facet_of_slot(Index s) { return s - 5 * (s / 10) - 5; }
 
 }  // namespace
 
-void Triangulation4::glue_new_cells() {
-  const std::size_t nb = num_boundary_;
-  const std::size_t nocc = 4 * nb;
-  if (glue_scratch_.size() < 2 * nocc) glue_scratch_.resize(2 * nocc);
-  if (vertex_tag_.size() < pts_.size() + 1) vertex_tag_.resize(pts_.size() + 1, NONE);
-  Index* const cells = cells_.data();
-  const Index* const bq = boundary_.data();
-  const Index* const ids = created_.data();
-
-  // (1) Local ids of the boundary vertices. Occurrence o = 4i + r is vertex kOthers[f][r] of new
-  // cell i; its vertex gets the next local id at its first occurrence. vertex_tag_ holds
-  // tag_base_ + local id for the vertices seen in this insertion; anything below tag_base_ (or
-  // NONE) is from earlier ones (the bases only grow: each insertion moves past its ids). The
-  // infinite vertex uses the extra last tag slot. The first occurrences (about one in sixteen)
-  // take the only branch, which also links the vertex to that new cell.
-  Index* const lid = glue_scratch_.data() + nocc;  // [nocc, 2 nocc): local id of occurrence o
-  if (tag_base_ >= 0x7fffffffu - Index(nocc)) {
-    std::fill(vertex_tag_.begin(), vertex_tag_.end(), 0);
-    tag_base_ = 1;
-  }
-  const Index tb = tag_base_;
-  Index* const vt = vertex_tag_.data();
-  Index* const vcell = vertex_cell_.data();
-  const Index inf_slot = Index(pts_.size());
-  Index nl = 0;
-  for (std::size_t i = 0; i < nb; ++i) {
-    const Index* p = cells + 10 * std::size_t(ids[i]);
-    const int* o4 = kOthers[facet_index4(bq[i])];
-    for (int r = 0; r < 4; ++r) {
-      const Index u = p[o4[r]];
-      const Index t = u == INFINITE_VERTEX4 ? inf_slot : u;
-      Index l = vt[t] - tb;
-      if (l >= nl) [[unlikely]] {
-        l = nl++;
-        vt[t] = tb + l;
-        // Every boundary vertex lies in the new cell of its first occurrence.
-        if (t == inf_slot) infinite_cell_ = ids[i];
-        else vcell[t] = ids[i];
-      }
-      lid[4 * i + std::size_t(r)] = l;
-    }
-  }
-  tag_base_ = tb + nl;
+void Triangulation4::glue_new_cells(Index nl) {
   if (nl <= kCubeMax) glue_by_cube(nl);
   else if (nl <= kDenseMax) glue_by_buckets(nl);
   else glue_by_walks();
 }
 
 void Triangulation4::glue_by_cube(Index nl) {
+  static const detail::GlueRidges4 ridges = detail::pick_glue_ridges4();
   const std::size_t nb = num_boundary_;
-  const std::size_t nops = 4 * nb;
+  const std::size_t stride = detail::glue_stride(nb);
   // Entry 2 rank(s0, s1, s2) + sign of every oriented triangle: the neighbour reference of the
-  // new cell's facet through v and that triangle.
+  // new cell's facet through v and that triangle (triangulation4_glue_lanes.h).
   const std::size_t size = 2 * std::size_t(kBinom.c3[nl]);
   if (glue_cube_.size() < size) glue_cube_.resize(size);
-  if (glue_bucket_.size() < 2 * nops) glue_bucket_.resize(2 * nops);
+  if (glue_bucket_.size() < 12 * stride) glue_bucket_.resize(12 * stride);
   Index* const cells = cells_.data();
-  const Index* const bq = boundary_.data();
-  const Index* const ids = created_.data();
-  const Index* const lid = glue_scratch_.data() + nops;
+  const Index* const lid = glue_scratch_.data();
   Index* const tab = glue_cube_.data();
-  Index* const slot = glue_bucket_.data();  // [0, nops): own slot
-  Index* const entry = slot + nops;         // [nops, 2 nops): own entry
-  for (std::size_t i = 0; i < nb; ++i) {
-    // The four local ids sorted (a < b < c < d, each with its position q among the four in the
-    // low bits); the triangle without the r-th smallest is then sorted as it stands, and its
-    // rank is C(s2, 3) + C(s1, 2) + s0. Sign: see cell_ridges().
-    const int f = facet_index4(bq[i]);
-    const Index* l = lid + 4 * i;
-    Index t[4];
-    sort_tagged4(l, t);
-    // Parity of the four's inversions = parity of the permutation of positions (q0 q1 q2 q3).
-    const Index q0 = t[0] & 3u, q1 = t[1] & 3u, q2 = t[2] & 3u, q3 = t[3] & 3u;
-    const unsigned odd0 = (1u + unsigned(f) + kPermParity[q0 | (q1 << 2) | (q2 << 4)]) & 1u;
-    const Index sa = t[0] >> 2, sb = t[1] >> 2, sc = t[2] >> 2, sd = t[3] >> 2;
-    const Index c3d = kBinom.c3[sd], c2c = kBinom.c2[sc], c2b = kBinom.c2[sb];
-    const Index rank[4] = {c3d + c2c + sb, c3d + c2c + sa, c3d + c2b + sa,
-                           kBinom.c3[sc] + c2b + sa};
-    const Index base = 10 * ids[i] + 5, fbase = 5 * ids[i];
-    const Index qs[4] = {q0, q1, q2, q3};
-    const int* o4 = kOthers[f];
-    for (int r = 0; r < 4; ++r) {
-      const Index j = Index(o4[qs[r]]);
-      const Index e = 2 * rank[r] + (odd0 ^ (unsigned(r) & 1u));
-      const std::size_t o = 4 * i + std::size_t(r);
-      tab[e] = fbase + j;
-      slot[o] = base + j;
-      entry[o] = e;
-    }
+  Index* const entry = glue_bucket_.data();  // entry[k * stride + i]: ridge k of new cell i
+  Index* const ref = entry + 4 * stride;
+  Index* const slot = ref + 4 * stride;
+  ridges(lid, lid + 4 * stride, created_.data(), nb, stride, entry, ref, slot);
+  for (std::size_t k = 0; k < 4; ++k) {
+    const std::size_t b = k * stride;
+#pragma GCC unroll 4
+    for (std::size_t i = b; i < b + nb; ++i) tab[entry[i]] = ref[i];
   }
   // The neighbour's triangle has the opposite sign: the entry next to this one.
-  for (std::size_t o = 0; o < nops; ++o) cells[slot[o]] = tab[entry[o] ^ 1u];
+  for (std::size_t k = 0; k < 4; ++k) {
+    const std::size_t b = k * stride;
+#pragma GCC unroll 4
+    for (std::size_t i = b; i < b + nb; ++i) cells[slot[i]] = tab[entry[i] ^ 1u];
+  }
 }
 
 void Triangulation4::glue_by_buckets(Index nl) {
@@ -234,7 +158,8 @@ void Triangulation4::glue_by_buckets(Index nl) {
   Index* const cells = cells_.data();
   const Index* const bq = boundary_.data();
   const Index* const ids = created_.data();
-  const Index* const lid = glue_scratch_.data() + 4 * nb;
+  const std::size_t stride = detail::glue_stride(nb);
+  const Index* const lid = glue_scratch_.data();  // lid[r * stride + i]
   // The 4 nb oriented triangles, bucketed by their smallest local id (counting sort). The four
   // triangles of a cell often share their smallest vertex: they are counted in four separate
   // histograms (one per rank r), so that no increment waits on the previous one.
@@ -252,7 +177,8 @@ void Triangulation4::glue_by_buckets(Index nl) {
     const int f = facet_index4(bq[i]);
     const Index base = 10 * ids[i] + 5;
     Ridge rd[4];
-    cell_ridges(lid + 4 * i, f, rd);
+    const Index l[4] = {lid[i], lid[stride + i], lid[2 * stride + i], lid[3 * stride + i]};
+    cell_ridges(l, f, rd);
     for (int r = 0; r < 4; ++r) {
       GlueOp& op = raw[4 * i + Index(r)];
       op.slot = base + Index(rd[r].j);
@@ -289,6 +215,13 @@ void Triangulation4::glue_by_walks() {
   constexpr Index kFlag = 0x80000000u;
   const std::size_t nb = num_boundary_;
   Index* const cells = cells_.data();
+  // The search marks of the conflict cells (top bits of neighbour slots 0 and 1,
+  // triangulation4_insert.cpp) are cleared first: the flag takes their place.
+  for (std::size_t i = 0; i < num_conflict_; ++i) {
+    Index* cv = cells + 10 * std::size_t(conflict_[i]);
+    cv[5] &= ~kFlag;
+    cv[6] &= ~kFlag;
+  }
   const Index* const bq = boundary_.data();
   const Index* const ids = created_.data();
   for (std::size_t i = 0; i < nb; ++i) {

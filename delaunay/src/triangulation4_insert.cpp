@@ -17,6 +17,7 @@
 #include "tessera/kernel/predicate_stats.h"
 #include "tessera/kernel/predicates.h"
 #include "triangulation4_filters.h"
+#include "triangulation4_glue_lanes.h"
 #include "triangulation4_lanes.h"
 
 namespace tessera::delaunay {
@@ -25,13 +26,20 @@ namespace {
 
 /// The neighbours of queue entries up to this far ahead of the current one are prefetched: a
 /// just-queued cell's own neighbour links may still be in flight, reading them at once stalls.
-constexpr std::size_t kLinkLead = 4;
+constexpr std::size_t kLinkLead = 16;
+/// Entries of the ring of decoded neighbour lists (a power of two > kLinkLead).
+constexpr std::size_t kRing = 32;
+static_assert((kRing & (kRing - 1)) == 0 && kRing > kLinkLead, "kRing: power of two > lead");
 
-/// Marks of the conflict search (mark_): 0 not seen, 4 test pending, 5 conflict, 6 tested
-/// outside. Per mark: is the cell new (to be tested), does the facet towards it wait for the end
-/// (pending or outside: a boundary facet iff outside).
-constexpr std::size_t kIsNew[8] = {1, 0, 0, 0, 0, 0, 0, 0};
-constexpr std::size_t kWaits[8] = {0, 0, 0, 0, 1, 0, 1, 0};
+/// Marks of the conflict search, kept in the cell itself (no line of a separate array to wait
+/// for): the top bit of neighbour slot 0 says the cell was seen (queued for its test or tested),
+/// the top bit of neighbour slot 1 that it is in conflict. Neighbour references are below 2^31
+/// (cell indices below 2^31 / 5, new_cell()), so these bits are free; they are set only during
+/// one insertion, on the conflict cells (freed at the end, their slots rewritten when reused)
+/// and on the cells tested outside (each behind a boundary facet, where star_conflicts() clears
+/// them). Slots read while marks are set are masked with kRefMask.
+constexpr Index kMarkBit = 0x80000000u;
+constexpr Index kRefMask = 0x7fffffffu;
 
 /// Adds the conflict tests decided by the static stage to the kernel's call counters (one
 /// thread-local update per insertion instead of one per call).
@@ -84,18 +92,14 @@ void Triangulation4::insert_vertex(Index v, Index hint_cell) {
     }
   }
 
-  star_conflicts(v);
-  glue_new_cells();
+  glue_new_cells(star_conflicts(v));
 
   // The conflict cells are freed (their infinite ones were counted by find_conflicts()): only
-  // writes, to lines the gluing may have pushed out of L1.
-  std::uint8_t* const mk = mark_.data();
+  // writes, to lines the gluing may have pushed out of L1. Their search marks stay: a free cell
+  // is never searched, and its neighbour slots are all rewritten when it is reused.
   Index* const cells = cells_.data();
-  for (std::size_t i = 0; i < num_conflict_; ++i) {
-    const Index c = conflict_[i];
-    mk[c] = 0;
-    cells[10 * std::size_t(c)] = NONE;  // freed; the free list is appended below in one go
-  }
+  for (std::size_t i = 0; i < num_conflict_; ++i)
+    cells[10 * std::size_t(conflict_[i])] = NONE;  // freed; the free list is appended below
   num_infinite_cells_ -= num_conflict_infinite_;
   free_cells_.insert(free_cells_.end(), conflict_.begin(),
                      conflict_.begin() + std::ptrdiff_t(num_conflict_));
@@ -151,8 +155,7 @@ void Triangulation4::find_conflicts(Index c0, Index v) {
   auto room = [](std::vector<Index>& a, std::size_t need) {
     if (a.size() < need) a.resize(std::max<std::size_t>(2 * a.size(), need + 64));
   };
-  const Index* const cells = cells_.data();
-  std::uint8_t* const mk = mark_.data();
+  Index* const cells = cells_.data();
   static_assert(sizeof(Point4) == 4 * sizeof(double), "Point4: four packed doubles");
   const double* const pts4 = reinterpret_cast<const double*>(pts_.data());
   const Point4 q = pts_[v];
@@ -166,9 +169,10 @@ void Triangulation4::find_conflicts(Index c0, Index v) {
   std::size_t ninf = std::size_t(is_infinite(c0));
   room(conflict_, kBatch + 8);
   conflict_[0] = c0;
-  mk[c0] = 5;
+  cells[10 * std::size_t(c0) + 5] |= kMarkBit;
+  cells[10 * std::size_t(c0) + 6] |= kMarkBit;
   Index pn[kBatch + 4], pfc[kBatch + 4];  // pending cells and the facets they were seen through
-  Index nring[5 * 8];  // neighbours of queue entry k at 5 (k mod 8), decoded by the prefetch
+  Index nring[5 * kRing];  // neighbours of queue entry k at 5 (k mod kRing), decoded ahead
   double det[kBatch + 4];
   std::size_t nq = 1, nbf = 0, nd = 0, pf = 0, i = 0;
   for (;;) {
@@ -183,29 +187,29 @@ void Triangulation4::find_conflicts(Index c0, Index v) {
     for (; i < nq && np < kBatch; ++i) {
       for (; pf < nq && pf <= i + kLinkLead; ++pf) {
         const Index* pv = cells + 10 * std::size_t(cq[pf]);
-        Index* ring = nring + 5 * (pf & 7);
+        Index* ring = nring + 5 * (pf & (kRing - 1));
         for (int f = 0; f < 5; ++f) {
-          const std::size_t n = facet_cell4(pv[5 + f]);
+          const std::size_t n = facet_cell4(pv[5 + f] & kRefMask);
           ring[f] = Index(n);
           __builtin_prefetch(cells + 10 * n);
           __builtin_prefetch(cells + 10 * n + 9);
-          __builtin_prefetch(mk + n);
         }
       }
-      // No branch: untested neighbours become pending; the facets towards cells tested outside
-      // or pending wait for the end (the five neighbours of a cell are distinct cells).
+      // No branch: unseen neighbours become pending (seen); the facets towards cells seen but
+      // not (yet) in conflict wait for the end (the five neighbours of a cell are distinct).
       const Index c = cq[i];
-      const Index* ring = nring + 5 * (i & 7);
+      const Index* ring = nring + 5 * (i & (kRing - 1));
       for (int f = 0; f < 5; ++f) {
-        const Index n = ring[f];
-        const std::uint8_t m = mk[n];
+        Index* const nv = cells + 10 * std::size_t(ring[f]);
+        const Index s0 = nv[5];
+        const std::size_t seen = s0 >> 31, conflict = nv[6] >> 31;
         const Index e = encode_facet4(c, f);
-        pn[np] = n;
+        pn[np] = ring[f];
         pfc[np] = e;
-        np += kIsNew[m];
+        np += seen ^ 1;
         dq[nd] = e;
-        nd += kWaits[m];
-        mk[n] = std::uint8_t(m | 4);
+        nd += seen & (conflict ^ 1);
+        nv[5] = s0 | kMarkBit;
       }
     }
     if (np == 0) break;  // then i == nq: the region is complete
@@ -231,7 +235,7 @@ void Triangulation4::find_conflicts(Index c0, Index v) {
                             (pv[2] == INFINITE_VERTEX4) | (pv[3] == INFINITE_VERTEX4) |
                             (pv[4] == INFINITE_VERTEX4));
       }
-      mk[n] = std::uint8_t(6 - int(conflict));
+      cells[10 * std::size_t(n) + 6] |= Index(conflict) << 31;
       cq[nq] = n;
       bq[nbf] = pfc[t];
       nq += std::size_t(conflict);
@@ -245,9 +249,10 @@ void Triangulation4::find_conflicts(Index c0, Index v) {
   const Index* const dq = deferred_.data();
   for (std::size_t t = 0; t < nd; ++t) {
     const Index e = dq[t];
-    const Index n = facet_cell4(cells[10 * std::size_t(facet_cell4(e)) + 5 + facet_index4(e)]);
+    const Index n =
+        facet_cell4(cells[10 * std::size_t(facet_cell4(e)) + 5 + facet_index4(e)] & kRefMask);
     bq[nbf] = e;
-    nbf += std::size_t(mk[n] == 6);
+    nbf += std::size_t(cells[10 * std::size_t(n) + 6] >> 31) ^ 1u;
   }
   num_conflict_ = nq;
   num_conflict_infinite_ = ninf;
@@ -255,13 +260,14 @@ void Triangulation4::find_conflicts(Index c0, Index v) {
   count_static_calls(tested - slow, options_.weighted);
 }
 
-void Triangulation4::star_conflicts(Index v) {
+Index Triangulation4::star_conflicts(Index v) {
   // New cells take fresh slots (the conflict cells stay intact until the new cells are glued),
   // one per boundary facet, with v in place of the facet's opposite vertex: same orientation as
   // the conflict cell they come from, hence positive (anatomy4.h). The free list holds mostly
   // the previous insertion's conflict cells, still in cache.
   const std::size_t nb = num_boundary_;
-  if (created_.size() < nb) created_.resize(2 * nb);
+  // Readable up to nb rounded up to the gluing's lanes (triangulation4_glue_lanes.h).
+  if (created_.size() < nb + detail::kGlueLanes) created_.resize(2 * nb + detail::kGlueLanes);
   {
     // Popped from the top of the free list in one go (same order as one pop per cell), then
     // the array grows for the rest.
@@ -272,31 +278,70 @@ void Triangulation4::star_conflicts(Index v) {
     // The free list is empty now: the rest are appended, in one go (same slots, same order).
     if (take < nb) append_cells(nb - take, created_.data() + take);
   }
+  // Local ids of the boundary vertices, for the gluing: occurrence (i, r) is vertex
+  // kOthers[f][r] of new cell i; its vertex gets the next local id at its first occurrence.
+  // vertex_tag_ holds tag_base_ + local id for the vertices seen in this insertion; anything
+  // below tag_base_ (or NONE) is from earlier ones (the bases only grow: each insertion moves
+  // past its ids). Vertex u has tag slot u + 2 (32-bit wrap-around: the infinite vertex NONE - 1
+  // has slot 0, no test). The first occurrences (about one in sixteen) take the only branch,
+  // which also links the vertex to that new cell (it lies in it). Per-cell arrays in lanes
+  // (triangulation4_glue_lanes.h): lid[r * stride + i], the facet f of new cell i at fac[i].
+  const std::size_t stride = detail::glue_stride(nb);
+  if (glue_scratch_.size() < 5 * stride) glue_scratch_.resize(5 * stride);
+  if (vertex_tag_.size() < pts_.size() + 2) vertex_tag_.resize(pts_.size() + 2, NONE);
+  if (tag_base_ >= 0x7fffffffu - Index(4 * nb)) {
+    std::fill(vertex_tag_.begin(), vertex_tag_.end(), 0);
+    tag_base_ = 1;
+  }
+  Index* const lid = glue_scratch_.data();
+  Index* const fac = lid + 4 * stride;
+  const Index tb = tag_base_;
+  Index* const vt = vertex_tag_.data();
+  Index* const vcell = vertex_cell_.data();
+  Index nl = 0;
   Index* const cells = cells_.data();  // after append_cells(), which may grow the array
-  std::uint8_t* const mk = mark_.data();
   const Index* const bq = boundary_.data();
+  const Index* const ids = created_.data();
   std::size_t ninf = 0;
   for (std::size_t i = 0; i < nb; ++i) {
-    const Index nc = created_[i];
+    const Index nc = ids[i];
     const Index c = facet_cell4(bq[i]);
     const int f = facet_index4(bq[i]);
     Index* p = cells + 10 * std::size_t(nc);
     const Index* cv = cells + 10 * std::size_t(c);
     std::memcpy(p, cv, 5 * sizeof(Index));
     p[f] = v;
-    const Index outer = cv[5 + f];
+    const Index outer = cv[5 + f] & kRefMask;
     p[5 + f] = outer;
-    cells[10 * std::size_t(facet_cell4(outer)) + 5 + facet_index4(outer)] = encode_facet4(nc, f);
-    mk[facet_cell4(outer)] = 0;  // every cell tested outside is behind some boundary facet
-    // The infinite vertex is the only number >= 2^31 in all but gigantic triangulations.
-    if ((p[0] | p[1] | p[2] | p[3] | p[4]) >> 31) [[unlikely]]
-      ninf += (p[0] == INFINITE_VERTEX4) | (p[1] == INFINITE_VERTEX4) |
-              (p[2] == INFINITE_VERTEX4) | (p[3] == INFINITE_VERTEX4) |
-              (p[4] == INFINITE_VERTEX4);
+    // Every cell tested outside is behind some boundary facet: its seen mark is cleared here.
+    Index* const ov = cells + 10 * std::size_t(facet_cell4(outer));
+    ov[5] &= kRefMask;
+    ov[5 + facet_index4(outer)] = encode_facet4(nc, f);
+    fac[i] = Index(f);
+    const int* o4 = detail::kOthers[f];
+    Index any = 0;  // OR of the four: the infinite vertex is the only number >= 2^31 in all
+                    // but gigantic triangulations
+    for (int r = 0; r < 4; ++r) {
+      const Index u = cv[o4[r]];
+      any |= u;
+      const std::size_t t = Index(u + 2);
+      Index l = vt[t] - tb;
+      if (l >= nl) [[unlikely]] {
+        l = nl++;
+        vt[t] = tb + l;
+        if (u == INFINITE_VERTEX4) infinite_cell_ = nc;
+        else vcell[u] = nc;
+      }
+      lid[std::size_t(r) * stride + i] = l;
+    }
+    if (any >> 31) [[unlikely]]  // the new cell's vertices are these four and v
+      ninf += (p[o4[0]] == INFINITE_VERTEX4) | (p[o4[1]] == INFINITE_VERTEX4) |
+              (p[o4[2]] == INFINITE_VERTEX4) | (p[o4[3]] == INFINITE_VERTEX4);
   }
-  // The boundary vertices' incident cells are set by glue_new_cells() (once per vertex).
+  tag_base_ = tb + nl;
   vertex_cell_[v] = created_[0];
   num_infinite_cells_ += ninf;
+  return nl;
 }
 
 }  // namespace tessera::delaunay

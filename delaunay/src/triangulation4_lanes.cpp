@@ -7,6 +7,7 @@
 #include <cstdlib>
 
 #include "tessera/kernel/predicates_filter.h"
+#include "triangulation4_glue_lanes.h"
 #include "triangulation4_lanes.h"
 
 namespace tessera::delaunay::detail {
@@ -37,6 +38,15 @@ void power4_dets_sse2(const Index* cells, const double* pts, const double* wts, 
             .det;
     det[j] = bad ? __builtin_nan("") : d;
   }
+}
+
+namespace {
+using U4 = Index __attribute__((vector_size(16)));  // 4 lanes: SSE2
+}  // namespace
+
+void glue_ridges4_sse2(const Index* lid, const Index* fac, const Index* ids, std::size_t n,
+                       std::size_t stride, Index* entry, Index* ref, Index* slot) {
+  lanes::glue_ridges<U4>(lid, fac, ids, n, stride, entry, ref, slot);
 }
 
 namespace {
@@ -71,6 +81,15 @@ PowerDets4 pick_power_dets4() {
     case 1: return power4_dets_avx2;
 #endif
     default: return power4_dets_sse2;
+  }
+}
+
+GlueRidges4 pick_glue_ridges4() {
+  switch (simd_level()) {
+#if defined(TESSERA_T4_AVX2)
+    case 1: return glue_ridges4_avx2;
+#endif
+    default: return glue_ridges4_sse2;
   }
 }
 

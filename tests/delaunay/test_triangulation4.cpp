@@ -215,6 +215,37 @@ TEST_CASE("triangulation4: cospherical points validate") {
   check_valid(c);
 }
 
+TEST_CASE("triangulation4: a cavity with more than 255 boundary vertices (ridge-walk gluing)") {
+  // The centre of 600 points on a sphere is inside every finite cell's circumsphere: its cavity
+  // is the whole interior and every point is a boundary vertex, beyond the dense gluing tables'
+  // 255 local ids, so the new cells are glued by walks around their ridges. The result must be
+  // the triangulation of the same set with the centre inserted first (a different gluing path).
+  for (const bool weighted : {false, true}) {
+    CAPTURE(weighted);
+    const auto pts = random_points4(600, Distribution::sphere, 7);
+    Triangulation4Options o;
+    o.weighted = weighted;
+    Triangulation4 a(o);
+    a.insert(pts);
+    const Point4 centre{{0, 0, 0, 0}};
+    a.insert(centre);
+    check_valid(a);
+    std::vector<Point4> all{centre};
+    all.insert(all.end(), pts.begin(), pts.end());
+    o.spatial_sort = false;
+    Triangulation4 b(o);
+    b.insert(all);
+    check_valid(b);
+    auto cb = b.finite_cells();  // b's ids: centre 0, pts 1..600; a's: pts 0..599, centre 600
+    for (auto& c : cb) {
+      for (auto& u : c) u = u == 0 ? 600 : u - 1;
+      std::sort(c.begin(), c.end());
+    }
+    std::sort(cb.begin(), cb.end());
+    CHECK(canonical_cells(a) == cb);
+  }
+}
+
 TEST_CASE("triangulation4: duplicates are merged and counted") {
   auto pts = random_points4(scaled(200), Distribution::uniform, 11);
   const std::size_t n = pts.size();

@@ -20,7 +20,8 @@
 ///
 /// Storage (Triangulation4, flat arrays, HXT/Geogram style):
 /// - a cell c owns 10 consecutive Index slots: vertices v0..v4 then neighbours n0..n4
-///   (40 bytes per cell, plus 1 byte of scratch mark);
+///   (40 bytes per cell; during an insertion the conflict search keeps its marks in the top bits
+///   of n0 and n1, neighbour references being below 2^31);
 /// - neighbour n_f is the cell across facet f, encoded `5 * c' + f'` where f' is the facet of c'
 ///   that we cross (the mirror facet): n_{f'}(c') == 5 * c + f always holds;
 /// - one infinite vertex, INFINITE_VERTEX4, closes the triangulation: every hull facet has an

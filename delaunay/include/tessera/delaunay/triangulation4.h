@@ -227,10 +227,12 @@ class Triangulation4 {
   /// Bowyer-Watson conflict region of v grown from conflict cell c0 (triangulation4_insert.cpp):
   /// fills conflict_ and boundary_.
   void find_conflicts(Index c0, Index v);
-  /// Replaces the conflict region by the star of v on its boundary (triangulation4_insert.cpp).
-  void star_conflicts(Index v);
-  /// Links the new cells of star_conflicts() to one another (triangulation4_glue.cpp).
-  void glue_new_cells();
+  /// Replaces the conflict region by the star of v on its boundary and gives the boundary
+  /// vertices local ids for the gluing (triangulation4_insert.cpp); returns their number.
+  Index star_conflicts(Index v);
+  /// Links the new cells of star_conflicts() to one another (triangulation4_glue.cpp); nl =
+  /// number of boundary vertices.
+  void glue_new_cells(Index nl);
   /// The three matchings behind glue_new_cells() (nl = number of boundary vertices).
   void glue_by_cube(Index nl);
   void glue_by_buckets(Index nl);
@@ -256,7 +258,6 @@ class Triangulation4 {
   std::vector<Index> ext_of_;           // public vertex id
   std::vector<Index> int_of_;           // per public vertex id: internal number
   std::vector<Index> cells_;            // 10 per cell (anatomy4.h)
-  std::vector<std::uint8_t> mark_;      // per cell scratch: 0, 4 pending, 5 conflict, 6 outside
   std::vector<Index> free_cells_;       // free cell slots (a stack)
   Index infinite_cell_ = NONE;
   Index last_cell_ = NONE;
@@ -287,11 +288,11 @@ class Triangulation4 {
     std::uint16_t key;     // matrix entry of this orientation
     std::uint16_t mirror;  // matrix entry of the opposite orientation (the neighbour's key)
   };
-  std::vector<Index> vertex_tag_;     // per vertex (+1 for infinity): scratch of the gluing
+  std::vector<Index> vertex_tag_;     // slot u + 2 per vertex u (0: infinity): gluing scratch
   Index tag_base_ = 0;                // vertex_tag_ entries below it are stale
-  std::vector<Index> glue_scratch_;   // local ids of the boundary vertices' occurrences
+  std::vector<Index> glue_scratch_;   // local ids of the occurrences, facets (in lanes)
   std::vector<GlueOp> glue_ops_;      // triangles, then bucketed by smallest local id
-  std::vector<Index> glue_bucket_;    // per triangle: bucket, or own slot and mirror entry
+  std::vector<Index> glue_bucket_;    // per triangle: bucket, or entry, reference and slot
   std::vector<Index> glue_count_;     // bucket bounds
   std::vector<Index> glue_matrix_;    // nl x nl matrix (nl = boundary vertices)
   std::vector<Index> glue_cube_;      // table of all oriented triangles: neighbour references
