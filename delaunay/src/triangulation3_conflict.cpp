@@ -31,6 +31,15 @@ Sign Triangulation3::orient_(const Point3& a, const Point3& b, const Point3& c,
   return small ? x : kp::orient3d(a, b, c, d);
 }
 
+Sign Triangulation3::orient_slots_(const Point3& a, const Point3& b, const Point3& c,
+                                   const Point3& d) const {
+  if (static_exact_insphere_) {
+    ++counters_.orient_calls;
+    return detail::orient3d_small_batch(a, b, c, d);
+  }
+  return orient_(a, b, c, d);
+}
+
 namespace {
 /// The determinant of predicates_filter.h's sphere3_det on a..d translated by e, with lifts
 /// |x - e|^2 (W false) or |x - e|^2 - (w - w_e) (W true, the power test), bit for bit as the
@@ -110,14 +119,23 @@ template <bool W>
   return int(det < -eps) - int(det > eps);  // power_test3 is -sign(det)
 }
 
-/// insphere_ on five points whose in-sphere determinant is exactly zero: the perturbation (the
-/// filters' form, then the kernel's when it cannot decide).
-template <class Orient>
-Sign insphere_zero(const Point3& a, const Point3& b, const Point3& c, const Point3& d,
-                   const Point3& e, Triangulation3Stats& cnt, Orient&& orient) {
+/// insphere_ on five points whose in-sphere determinant is exactly zero, given the perturbation's
+/// decision `y` (the filters' form): `y`, or the kernel's perturbation when it could not decide.
+inline Sign insphere_zero(const Point3& a, const Point3& b, const Point3& c, const Point3& d,
+                          const Point3& e, Triangulation3Stats& cnt, Sign y) {
   ++cnt.insphere_perturbed;
-  const Sign y = detail::insphere_perturbation(a, b, c, d, e, orient);
   return y != Sign::ZERO ? y : kp::insphere_perturbed(a, b, c, d, e);
+}
+
+/// insphere_zero on five points of a small-integer batch (static_exact_insphere_), counted as
+/// an undecided call of the filter.
+/// `key`: optional, see insphere_perturbation_small_batch.
+inline Sign insphere_zero_small_batch(const Point3& a, const Point3& b, const Point3& c,
+                                      const Point3& d, const Point3& e, Triangulation3Stats& cnt,
+                                      const double* key = nullptr) {
+  ++cnt.insphere_filter_failures;
+  return insphere_zero(a, b, c, d, e, cnt,
+                       detail::insphere_perturbation_small_batch(a, b, c, d, e, key));
 }
 
 /// The slow part of insphere_ (out of line): the tighter in-line filter with Shewchuk's
@@ -138,7 +156,7 @@ template <class Orient>
   }
   ++cnt.insphere_filter_failures;
   if (x != Sign::ZERO) return x;
-  return insphere_zero(a, b, c, d, e, cnt, orient);
+  return insphere_zero(a, b, c, d, e, cnt, detail::insphere_perturbation(a, b, c, d, e, orient));
 }
 }  // namespace
 
@@ -155,8 +173,7 @@ Sign Triangulation3::insphere_(const Point3& a, const Point3& b, const Point3& c
       // Exact in double (insert_batch_): the sign, or the perturbation on an exact zero.
       const double det = sphere_det<false>(a, b, c, d, e, 0, 0, 0, 0, 0);
       if (det != 0) return det < 0 ? Sign::POSITIVE : Sign::NEGATIVE;  // insphere is -sign(det)
-      ++counters_.insphere_filter_failures;
-      return insphere_zero(a, b, c, d, e, counters_, orient);
+      return insphere_zero_small_batch(a, b, c, d, e, counters_);
     }
     const int s = static_sphere_sign(a, b, c, d, e, static_insphere_eps_);
     if (s != 0) [[likely]]
@@ -209,12 +226,19 @@ bool Triangulation3::in_conflict_(Index c, Index v) const {
   }
   Point3 q[4];
   for (int k = 0; k < 4; ++k) q[k] = k == inf ? p : points_[cv[k]];
-  const Sign o = orient_(q[0], q[1], q[2], q[3]);
+  const Sign o = orient_slots_(q[0], q[1], q[2], q[3]);
   if (o != Sign::ZERO) return o == Sign::POSITIVE;
   const int* fv = FACET_VERTEX[inf];
-  if (!is_regular())
+  if (!is_regular()) {
+    if (static_exact_insphere_) {  // slot points of a small-integer batch: exact in int64
+      bool ok = false;
+      const Sign y =
+          detail::coplanar_circle_perturbed_small_batch(q[fv[0]], q[fv[1]], q[fv[2]], p, ok);
+      if (ok) return y == Sign::POSITIVE;
+    }
     return kp::coplanar_side_of_bounded_circle_perturbed(q[fv[0]], q[fv[1]], q[fv[2]], p) ==
            Sign::POSITIVE;
+  }
   const Index a = cv[fv[0]], b = cv[fv[1]], d = cv[fv[2]];
   return kp::coplanar_power_test_perturbed({points_[a], weights_[a]}, {points_[b], weights_[b]},
                                            {points_[d], weights_[d]},
@@ -259,10 +283,14 @@ namespace avx2 {
 /// wide-exponent and small-integer inputs (with and without weights): the same bits, except the
 /// sign of an exactly zero result, which nothing reads (a call is decided only when
 /// |det| > eps > 0); and the same cells as the SSE2 path (TESSERA_DISABLE_AVX2=1).
+/// `key` (optional): receives the perturbation keys of a, b, c, d relative to e
+/// (insphere_perturbation_small_batch's, from the same exact differences of a small-integer
+/// batch), computed only when the caller reads them.
 template <bool W>
 [[gnu::always_inline]] inline double sphere_det4(const Point3& a, const Point3& b,
                                                  const Point3& c, const Point3& d, __m256d ex,
-                                                 __m256d ey, __m256d ez, __m256d w4) {
+                                                 __m256d ey, __m256d ez, __m256d w4,
+                                                 __m256d* key = nullptr) {
   // (ax ay cx cy), (bx by dx dy) -> X, Y; (ay az cy cz), (by bz dy dz) -> Z.
   const __m256d A = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(&a.x)),
                                          _mm_loadu_pd(&c.x), 1);
@@ -275,6 +303,10 @@ template <bool W>
   const __m256d X = _mm256_sub_pd(_mm256_unpacklo_pd(A, B), ex);
   const __m256d Y = _mm256_sub_pd(_mm256_unpackhi_pd(A, B), ey);
   const __m256d Z = _mm256_sub_pd(_mm256_unpackhi_pd(Az, Bz), ez);
+  if (key != nullptr) {
+    const __m256d s = _mm256_set1_pd(1024.0);
+    *key = _mm256_add_pd(_mm256_mul_pd(_mm256_add_pd(_mm256_mul_pd(X, s), Y), s), Z);
+  }
   const __m256d X1 = _mm256_permute4x64_pd(X, 0x39), Y1 = _mm256_permute4x64_pd(Y, 0x39);
   const __m256d X2 = _mm256_permute4x64_pd(X, 0x4E), Y2 = _mm256_permute4x64_pd(Y, 0x4E);
   const __m256d M1 = _mm256_sub_pd(_mm256_mul_pd(X, Y1), _mm256_mul_pd(X1, Y));
@@ -294,13 +326,16 @@ template <bool W>
 
 /// The batch search of a Delaunay (W false) or regular (W true) triangulation with the static
 /// bound `eps` in front; `slow(n)` (the exact test of cell n) for infinite cells and undecided
-/// calls. Returns the number of calls the static stage decided.
-template <bool W, class Slow>
+/// calls. EXACT (Delaunay, small-integer batch: the determinant is exact, `eps` is 0): an
+/// undecided call is an exact zero and goes to `zero(nv, keys)` (the perturbation) instead.
+/// Returns the number of calls the static stage decided.
+template <bool W, bool EXACT, class Slow, class Zero>
 [[gnu::noinline]] std::uint64_t search(std::vector<Index>& cells, std::vector<Index>& facets,
                                        std::vector<Index>& scratch, std::size_t nq,
                                        const Index* cnb, const Index* cvx,
                                        std::uint8_t* cmk, const Point3* pts, const double* wts,
-                                       const Point3& p, double wp, double eps, Slow&& slow) {
+                                       const Point3& p, double wp, double eps, Slow&& slow,
+                                       Zero&& zero) {
   const __m256d ex = _mm256_set1_pd(p.x), ey = _mm256_set1_pd(p.y), ez = _mm256_set1_pd(p.z);
   const __m256d we = _mm256_set1_pd(wp);
   std::uint64_t fast = 0;
@@ -309,12 +344,19 @@ template <bool W, class Slow>
       __m256d w4 = we;
       if constexpr (W)  // lane j: w_j - w_e, as the scalar (w - we)
         w4 = _mm256_sub_pd(_mm256_set_pd(wts[nv[3]], wts[nv[2]], wts[nv[1]], wts[nv[0]]), we);
+      __m256d key;
       const double det =
-          sphere_det4<W>(pts[nv[0]], pts[nv[1]], pts[nv[2]], pts[nv[3]], ex, ey, ez, w4);
+          sphere_det4<W>(pts[nv[0]], pts[nv[1]], pts[nv[2]], pts[nv[3]], ex, ey, ez, w4,
+                         EXACT ? &key : nullptr);
       // One predictable branch (decided or not); the answer itself is a flag, not a branch.
       if (std::fabs(det) > eps) [[likely]] {
         ++fast;
         return det < 0;  // the predicate is -sign(det)
+      }
+      if constexpr (EXACT) {
+        alignas(32) double k[4];
+        _mm256_store_pd(k, key);
+        return zero(nv, k);
       }
     }
     return slow(n);
@@ -327,14 +369,23 @@ template <bool W, class Slow>
 #pragma GCC pop_options
 
 namespace {
-/// AVX2 usable (CPU and OS); TESSERA_DISABLE_AVX2 set in the environment forces the SSE2 path
-/// (to check that both give the same triangulation).
-const bool kUseAvx2 = [] {
-  __builtin_cpu_init();
-  return __builtin_cpu_supports("avx2") && std::getenv("TESSERA_DISABLE_AVX2") == nullptr;
-}();
+const bool kUseAvx2 = detail::use_avx2();
 }  // namespace
 #endif
+
+namespace detail {
+bool use_avx2() {
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+  static const bool yes = [] {
+    __builtin_cpu_init();
+    return __builtin_cpu_supports("avx2") && std::getenv("TESSERA_DISABLE_AVX2") == nullptr;
+  }();
+  return yes;
+#else
+  return false;
+#endif
+}
+}  // namespace detail
 
 void Triangulation3::find_conflicts_(Index seed, Index v) {
   static_assert(MARK_CONFLICT == 1 && MARK_TESTED == 2, "conflict_search's constants");
@@ -353,38 +404,51 @@ void Triangulation3::find_conflicts_(Index seed, Index v) {
   const Point3* const pts = points_.data();
   const double* const wts = weights_.data();
   auto slow = [this, v](Index n) { return in_conflict_(n, v); };
+  // Small-integer batch: the static stage's determinant is exact, so it decides every nonzero
+  // value (eps 0) and an undecided call is an exact zero: the perturbation right away (what
+  // insphere_ would do after computing the determinant again).
+  const bool exact = !regular && static_exact_insphere_;
+  auto zero = [&](const Index* nv, const double* key) {
+    ++counters_.insphere_calls;
+    return insphere_zero_small_batch(pts[nv[0]], pts[nv[1]], pts[nv[2]], pts[nv[3]], p,
+                                     counters_, key) == Sign::POSITIVE;
+  };
   // Calls decided by the in-line static stage, added to counters_ at the end.
   std::uint64_t fast_sphere = 0, fast_power = 0;
 #ifdef TESSERA_T3_AVX2
   if (kUseAvx2) {
     if (!regular && static_insphere_eps_ > 0) {
-      fast_sphere = avx2::search<false>(conflict_cells_, boundary_facets_, search_scratch_, nq,
-                                        cnb, cvx, cmk, pts, wts, p, 0.0, static_insphere_eps_,
-                                        slow);
+      fast_sphere =
+          exact ? avx2::search<false, true>(conflict_cells_, boundary_facets_, search_scratch_,
+                                            nq, cnb, cvx, cmk, pts, wts, p, 0.0, 0.0, slow, zero)
+                : avx2::search<false, false>(conflict_cells_, boundary_facets_, search_scratch_,
+                                             nq, cnb, cvx, cmk, pts, wts, p, 0.0,
+                                             static_insphere_eps_, slow, zero);
       counters_.insphere_calls += fast_sphere;
       return;
     }
     if (regular && static_power_eps_ > 0) {
-      fast_power = avx2::search<true>(conflict_cells_, boundary_facets_, search_scratch_, nq,
-                                      cnb, cvx, cmk, pts, wts, p, wts[v], static_power_eps_,
-                                      slow);
+      fast_power = avx2::search<true, false>(conflict_cells_, boundary_facets_, search_scratch_,
+                                             nq, cnb, cvx, cmk, pts, wts, p, wts[v],
+                                             static_power_eps_, slow, zero);
       counters_.power_calls += fast_power;
       return;
     }
   }
 #endif
-  const double static_eps = static_insphere_eps_;
+  const double static_eps = exact ? 0.0 : static_insphere_eps_;
   const double static_peps = static_power_eps_;
   conflict_search(conflict_cells_, boundary_facets_, search_scratch_, nq, cnb, cvx, cmk,
                   [&](Index n, const Index* nv) {
     if (!regular && low_slots(nv)) [[likely]] {
       const Point3 &qa = pts[nv[0]], &qb = pts[nv[1]], &qc = pts[nv[2]], &qd = pts[nv[3]];
       // The static stage in line (batch insertion); insphere_ for everything else.
-      const int st = static_eps > 0 ? static_sphere_sign(qa, qb, qc, qd, p, static_eps) : 0;
+      const int st = static_eps > 0 || exact ? static_sphere_sign(qa, qb, qc, qd, p, static_eps) : 0;
       if (st != 0) [[likely]] {
         ++fast_sphere;
         return st > 0;
       }
+      if (exact) return zero(nv, nullptr);
       return insphere_(qa, qb, qc, qd, p) == Sign::POSITIVE;
     }
     if (regular && static_peps > 0 && low_slots(nv)) {

@@ -43,7 +43,7 @@ template <class Test>
         const bool fresh = !(m & (CONFLICT | TESTED));
         cand[nc] = n;
         nc += std::size_t(fresh);
-        cmk[n] = std::uint8_t(m | (fresh ? TESTED : 0));
+        cmk[n] = std::uint8_t(m | TESTED);  // (a region cell may get TESTED too: harmless)
         __builtin_prefetch(&cvx[4 * std::size_t(n)]);
       }
     }
@@ -52,7 +52,9 @@ template <class Test>
     for (std::size_t j = 0; j < nc; ++j) {  // (c)
       const Index n = cand[j];
       const bool conflict = test(n, cvx + 4 * std::size_t(n));
-      cmk[n] = std::uint8_t(cmk[n] ^ (conflict ? (CONFLICT | TESTED) : 0));
+      // a candidate has TESTED and not CONFLICT: minus 1 turns TESTED into CONFLICT
+      static_assert(TESTED - 1 == CONFLICT);
+      cmk[n] = std::uint8_t(cmk[n] - std::uint8_t(conflict));
       __builtin_prefetch(&cnb[4 * std::size_t(n)]);
       cw[nq] = n;
       nq += std::size_t(conflict);

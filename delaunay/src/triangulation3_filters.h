@@ -33,6 +33,11 @@
 
 namespace tessera::delaunay::detail {
 
+/// AVX2 usable (CPU and OS) for Triangulation3's vector copies (conflict search, walk);
+/// TESSERA_DISABLE_AVX2 set in the environment forces the SSE2 paths (to check that both give
+/// the same triangulation). Defined in triangulation3_conflict.cpp.
+bool use_avx2();
+
 inline constexpr double FILTER_EPS = 1.1102230246251565e-16;  // 2^-53
 inline constexpr double POWER_BOUND = 24.0 * FILTER_EPS;
 inline constexpr double ORIENT_STATIC = 50.0 * FILTER_EPS;
@@ -271,6 +276,39 @@ inline Sign insphere_small_integer(const Point3& a, const Point3& b, const Point
   return sign_of(-det);
 }
 
+/// The two largest of five points p_0..p_4 in the order of a stable ascending sort by `less(i,
+/// j)` (p_i < p_j; ties: the later argument is the larger), largest first: 7 comparisons instead
+/// of a sort.
+template <class Less>
+inline std::pair<int, int> two_largest_of_five(Less&& less) {
+  int m1 = 0;
+  for (int i = 1; i < 5; ++i)
+    if (!less(i, m1)) m1 = i;
+  int m2 = m1 == 0 ? 1 : 0;
+  for (int i = m2 + 1; i < 5; ++i)
+    if (i != m1 && !less(i, m2)) m2 = i;
+  return {m1, m2};
+}
+
+/// The decision of insphere_perturbation (below) once the two largest points m1, m2 (indices
+/// into a, b, c, d, e) are known: the first of them whose perturbation has a nonzero
+/// coefficient decides.
+template <class Orient>
+inline Sign insphere_perturbation_decide(const Point3& a, const Point3& b, const Point3& c,
+                                         const Point3& d, const Point3& e, std::pair<int, int> m,
+                                         Orient&& orient) {
+  for (const int x : {m.first, m.second}) {
+    Sign o = Sign::ZERO;
+    if (x == 4) return Sign::NEGATIVE;
+    if (x == 3) o = orient(a, b, c, e);
+    else if (x == 2) o = orient(a, b, e, d);
+    else if (x == 1) o = orient(a, e, c, d);
+    else o = orient(e, b, c, d);
+    if (o != Sign::ZERO) return o;
+  }
+  return Sign::ZERO;
+}
+
 /// Symbolic perturbation of an exactly cospherical insphere test, CGAL's scheme (Devillers &
 /// Teillaud 2011; CGAL's Delaunay_triangulation_3::side_of_oriented_sphere): the points are
 /// perturbed in lexicographic order, largest first; the two largest decide. `orient` is an exact
@@ -280,28 +318,103 @@ template <class Orient>
 Sign insphere_perturbation(const Point3& a, const Point3& b, const Point3& c, const Point3& d,
                            const Point3& e, Orient&& orient) {
   const Point3* p[5] = {&a, &b, &c, &d, &e};
-  auto less = [](const Point3* x, const Point3* y) {
-    return x->x < y->x || (x->x == y->x && (x->y < y->y || (x->y == y->y && x->z < y->z)));
+  const auto m = two_largest_of_five([&](int i, int j) {
+    const Point3 &x = *p[i], &y = *p[j];
+    return x.x < y.x || (x.x == y.x && (x.y < y.y || (x.y == y.y && x.z < y.z)));
+  });
+  return insphere_perturbation_decide(a, b, c, d, e, m, orient);
+}
+
+// ---- small-integer batch (Triangulation3::static_exact_insphere_) ------------------------------
+//
+// Every coordinate is an integer and the batch's box is at most 256 = 2^8 wide on every axis, so
+// every coordinate difference is an exact integer of magnitude <= 2^8.
+
+/// orient3d on four points of a small-integer batch: orient3d_value is exact. Its differences
+/// are <= 2^8, the products <= 2^16, the 2x2 minors <= 2^17, the three terms <= 2^25 and the sum
+/// and its partial sums <= 3 * 2^25 < 2^53: integers below 2^53, every operation exact, so the
+/// sign is the exact sign, zero included.
+inline Sign orient3d_small_batch(const Point3& a, const Point3& b, const Point3& c,
+                                 const Point3& d) {
+  return sign_of(orient3d_value(a, b, c, d));
+}
+
+/// insphere_perturbation on five points of a small-integer batch: the same decisions, with the
+/// lexicographic order read from one exact key per point and exact orientations
+/// (orient3d_small_batch). Key of q: (dx * 2^10 + dy) * 2^10 + dz with d = q - e (integers of
+/// magnitude <= 2^8, so every step is exact: |key| < 2^29). It orders as (x, y, z)
+/// lexicographically: dx1 > dx2 gives key1 - key2 >= 2^20 - 2^9 * 2^10 - 2^9 > 0 (the y and z
+/// differences are at most 2^9), and likewise for equal dx and dy1 > dy2 (>= 2^10 - 2^9).
+/// `key` (optional) holds the keys of a, b, c, d, computed by the caller.
+inline Sign insphere_perturbation_small_batch(const Point3& a, const Point3& b, const Point3& c,
+                                              const Point3& d, const Point3& e,
+                                              const double* key = nullptr) {
+  auto key_of = [&](const Point3& q) {
+    return ((q.x - e.x) * 1024.0 + (q.y - e.y)) * 1024.0 + (q.z - e.z);
   };
-  // The two largest, in the order of a stable ascending sort (ties: the later argument is the
-  // larger): 7 comparisons instead of a sort.
-  int m1 = 0;
-  for (int i = 1; i < 5; ++i)
-    if (!less(p[i], p[m1])) m1 = i;
-  int m2 = m1 == 0 ? 1 : 0;
-  for (int i = m2 + 1; i < 5; ++i)
-    if (i != m1 && !less(p[i], p[m2])) m2 = i;
-  for (const int m : {m1, m2}) {
-    const Point3* x = p[m];
-    Sign o = Sign::ZERO;
-    if (x == &e) return Sign::NEGATIVE;
-    if (x == &d) o = orient(a, b, c, e);
-    else if (x == &c) o = orient(a, b, e, d);
-    else if (x == &b) o = orient(a, e, c, d);
-    else o = orient(e, b, c, d);
-    if (o != Sign::ZERO) return o;
+  double k[5] = {0, 0, 0, 0, 0};
+  if (key != nullptr) {
+    for (int i = 0; i < 4; ++i) k[i] = key[i];
+  } else {
+    k[0] = key_of(a), k[1] = key_of(b), k[2] = key_of(c), k[3] = key_of(d);
   }
-  return Sign::ZERO;
+  const auto m = two_largest_of_five([&](int i, int j) { return k[i] < k[j]; });
+  return insphere_perturbation_decide(a, b, c, d, e, m, orient3d_small_batch);
+}
+
+/// kernel::coplanar_side_of_bounded_circle_perturbed(p, q, r, s) on four points of a
+/// small-integer batch, s exactly coplanar with p, q, r: the kernel's closed forms
+/// (kernel/src/exact_coplanar.cpp, integer_stage: with e1 = q - p, e2 = r - p, t = s - p,
+/// n = e1 x e2, l = |.|^2, the answer is -sign(l_t |n|^2 - l_1 n.(t x e2) - l_2 n.(e1 x t)), or
+/// on zero the orientation coefficient of the first of p, q, r, s in decreasing lexicographic
+/// order, s giving NEGATIVE) in int64. Widths, with every difference <= 2^8: n_k and the cross
+/// components <= 2^17, |n|^2 and the triple products <= 3 * 2^34, the lifts <= 3 * 2^16, each
+/// product of the determinant <= 9 * 2^50 and the sum <= 27 * 2^50 < 2^55; the perturbation's
+/// coefficients < 3 * 2^36: no overflow. `ok` false (and ZERO) when s is not exactly coplanar;
+/// ZERO when p, q, r are collinear (as the kernel).
+inline Sign coplanar_circle_perturbed_small_batch(const Point3& p, const Point3& q,
+                                                  const Point3& r, const Point3& s, bool& ok) {
+  struct V {
+    std::int64_t x, y, z;
+  };
+  auto diff = [&](const Point3& a) {
+    return V{std::int64_t(a.x - p.x), std::int64_t(a.y - p.y), std::int64_t(a.z - p.z)};
+  };
+  auto sub = [](const V& a, const V& b) { return V{a.x - b.x, a.y - b.y, a.z - b.z}; };
+  auto cross = [](const V& a, const V& b) {
+    return V{a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+  };
+  auto dot = [](const V& a, const V& b) { return a.x * b.x + a.y * b.y + a.z * b.z; };
+  auto sgn = [](std::int64_t v) { return int(v > 0) - int(v < 0); };
+  const V e1 = diff(q), e2 = diff(r), t = diff(s);
+  const V n = cross(e1, e2);
+  ok = true;
+  if (n.x == 0 && n.y == 0 && n.z == 0) return Sign::ZERO;
+  if (dot(n, t) != 0) {
+    ok = false;
+    return Sign::ZERO;
+  }
+  const std::int64_t det = dot(t, t) * dot(n, n) - dot(e1, e1) * dot(n, cross(t, e2)) -
+                           dot(e2, e2) * dot(n, cross(e1, t));
+  if (det != 0) return static_cast<Sign>(-sgn(det));
+  // Rows 0 (p), 1 (q), 2 (r), 3 (s) in decreasing lexicographic order (the kernel's stable
+  // insertion sort), from the keys of insphere_perturbation_small_batch (relative to s here).
+  auto key = [&](const Point3& a) {
+    return ((a.x - s.x) * 1024.0 + (a.y - s.y)) * 1024.0 + (a.z - s.z);
+  };
+  const double k[4] = {key(p), key(q), key(r), 0.0};
+  int idx[4] = {0, 1, 2, 3};
+  for (int i = 1; i < 4; ++i)
+    for (int j = i; j > 0 && k[idx[j]] > k[idx[j - 1]]; --j) std::swap(idx[j], idx[j - 1]);
+  for (const int i : idx) {
+    int o = 0;
+    if (i == 0) o = -sgn(dot(sub(e2, e1), cross(n, sub(t, e1))));
+    else if (i == 1) o = sgn(dot(e2, cross(n, t)));
+    else if (i == 2) o = -sgn(dot(e1, cross(n, t)));
+    else return Sign::NEGATIVE;
+    if (o != 0) return static_cast<Sign>(o);
+  }
+  return Sign::NEGATIVE;  // not reached: s decides
 }
 
 }  // namespace tessera::delaunay::detail

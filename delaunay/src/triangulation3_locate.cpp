@@ -2,11 +2,16 @@
 // Triangulation3: point location by visibility walk (Devillers, Pion, Teillaud, "Walking in a
 // triangulation", IJFCS 2002) and nearest-vertex queries. Anatomy: delaunay/anatomy.h.
 #include <algorithm>
+#include <cstdint>
 
 #include "tessera/common/error.h"
 #include "tessera/delaunay/triangulation3.h"
 #include "tessera/kernel/predicates.h"
 #include "triangulation3_filters.h"
+
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+#include <immintrin.h>  // GCC's intrinsics carry their own target attributes
+#endif
 
 namespace tessera::delaunay {
 
@@ -32,60 +37,97 @@ Index Triangulation3::random_cell_hint_() const {
   return NONE;
 }
 
+namespace {
+
+#include "triangulation3_walk.h"
+
+/// orient4 of walk_loop in scalar doubles.
+[[gnu::always_inline]] inline unsigned orient4_scalar(const Point3& p, const Point3& a,
+                                                      const Point3& b, const Point3& c,
+                                                      const Point3& d, double cert_eps,
+                                                      bool& above) {
+  const double o0 = detail::orient3d_value(p, b, c, d);
+  const double o1 = detail::orient3d_value(a, p, c, d);
+  const double o2 = detail::orient3d_value(a, b, p, d);
+  const double o3 = detail::orient3d_value(a, b, c, p);
+  above = o0 > cert_eps && o1 > cert_eps && o2 > cert_eps && o3 > cert_eps;
+  return unsigned(o0 < 0) | unsigned(o1 < 0) << 1 | unsigned(o2 < 0) << 2 |
+         unsigned(o3 < 0) << 3;
+}
+
+}  // namespace
+
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+#define TESSERA_T3_WALK_AVX2 1
+// The AVX2 copy of the walk (runtime dispatch in walk_inexact_, the same switch as the conflict
+// search's). AVX2 only, no FMA: the four lanes compute orient3d_value's IEEE operations in its
+// order, so the values are the scalar ones bit for bit.
+#pragma GCC push_options
+#pragma GCC target("avx2")
+namespace {
+namespace avx2 {
+
+#include "triangulation3_walk.h"
+
+/// u*v - w*x, lane by lane.
+[[gnu::always_inline]] inline __m256d minor(__m256d u, __m256d v, __m256d w, __m256d x) {
+  return _mm256_sub_pd(_mm256_mul_pd(u, v), _mm256_mul_pd(w, x));
+}
+
+[[gnu::noinline]] Index walk(const Point3& p, Index c, const Index* cvx, const Index* cnb,
+                             const Point3* pts, std::uint64_t& rng, std::uint64_t& steps,
+                             double cert_eps, bool& certified) {
+  const __m256d px = _mm256_set1_pd(p.x), py = _mm256_set1_pd(p.y), pz = _mm256_set1_pd(p.z);
+  const __m256d eps4 = _mm256_set1_pd(cert_eps), zero = _mm256_setzero_pd();
+  // Lane k: orient3d_value(a, b, c, d) with the k-th point replaced by p.
+  auto orient4 = [&](const Point3& a, const Point3& b, const Point3& cc, const Point3& d,
+                     double, bool& above) {
+    const __m256d ax = _mm256_blend_pd(_mm256_set1_pd(a.x), px, 1);
+    const __m256d ay = _mm256_blend_pd(_mm256_set1_pd(a.y), py, 1);
+    const __m256d az = _mm256_blend_pd(_mm256_set1_pd(a.z), pz, 1);
+    const __m256d bax = _mm256_sub_pd(_mm256_blend_pd(_mm256_set1_pd(b.x), px, 2), ax);
+    const __m256d bay = _mm256_sub_pd(_mm256_blend_pd(_mm256_set1_pd(b.y), py, 2), ay);
+    const __m256d baz = _mm256_sub_pd(_mm256_blend_pd(_mm256_set1_pd(b.z), pz, 2), az);
+    const __m256d cax = _mm256_sub_pd(_mm256_blend_pd(_mm256_set1_pd(cc.x), px, 4), ax);
+    const __m256d cay = _mm256_sub_pd(_mm256_blend_pd(_mm256_set1_pd(cc.y), py, 4), ay);
+    const __m256d caz = _mm256_sub_pd(_mm256_blend_pd(_mm256_set1_pd(cc.z), pz, 4), az);
+    const __m256d dax = _mm256_sub_pd(_mm256_blend_pd(_mm256_set1_pd(d.x), px, 8), ax);
+    const __m256d day = _mm256_sub_pd(_mm256_blend_pd(_mm256_set1_pd(d.y), py, 8), ay);
+    const __m256d daz = _mm256_sub_pd(_mm256_blend_pd(_mm256_set1_pd(d.z), pz, 8), az);
+    const __m256d o = _mm256_add_pd(
+        _mm256_add_pd(_mm256_mul_pd(dax, minor(bay, caz, baz, cay)),
+                      _mm256_mul_pd(day, minor(baz, cax, bax, caz))),
+        _mm256_mul_pd(daz, minor(bax, cay, bay, cax)));
+    above = _mm256_movemask_pd(_mm256_cmp_pd(o, eps4, _CMP_GT_OQ)) == 15;
+    return unsigned(_mm256_movemask_pd(_mm256_cmp_pd(o, zero, _CMP_LT_OQ)));
+  };
+  return walk_loop(c, cvx, cnb, pts, rng, steps, cert_eps, certified, orient4);
+}
+
+const bool kWalkAvx2 = detail::use_avx2();
+
+}  // namespace avx2
+}  // namespace
+#pragma GCC pop_options
+#endif
+
 Index Triangulation3::walk_inexact_(const Point3& p, Index c, double cert_eps,
                                     bool* certified) const {
-  // Plain doubles, no guarantee: may stop early or wander; the exact walk checks and finishes.
-  // A step evaluates the four orientations (no branch on them) and crosses the first facet, in
-  // the order start, start + 1, ... (start random), that p sees from outside, the facet back to
-  // the previous cell excepted: the walk of one test per facet until the first negative, with
-  // the same steps and the same random draws, without its unpredictable branches.
-  if (certified != nullptr) *certified = false;
-  Index prev = NONE;
   std::uint64_t steps = 0;
-  const Index* const cvx = cell_vertex_.data();
-  const Index* const cnb = cell_neighbor_.data();
-  const Point3* const pts = points_.data();
-  for (int step = 0; step < INEXACT_WALK_STEPS; ++step) {
-    const Index* cv = cvx + 4 * std::size_t(c);
-    // INFINITE_VERTEX has the top bit set (so would a slot >= 2^31: the test below is exact)
-    if ((cv[0] | cv[1] | cv[2] | cv[3]) >> 31) [[unlikely]] {
-      int inf = -1;
-      for (int k = 0; k < 4; ++k)
-        if (cv[k] == INFINITE_VERTEX) inf = k;
-      if (inf >= 0) {
-        if (prev != NONE) break;  // stepped out of the hull: let the exact walk confirm
-        prev = c;
-        c = cnb[4 * std::size_t(c) + Index(inf)] >> 2;
-        continue;
-      }
-    }
-    const Point3& a = pts[cv[0]];
-    const Point3& b = pts[cv[1]];
-    const Point3& d2 = pts[cv[2]];
-    const Point3& d3 = pts[cv[3]];
-    const Index* cn = cnb + 4 * std::size_t(c);
-    const Index n0 = cn[0] >> 2, n1 = cn[1] >> 2, n2 = cn[2] >> 2, n3 = cn[3] >> 2;
-    const double o0 = detail::orient3d_value(p, b, d2, d3);
-    const double o1 = detail::orient3d_value(a, p, d2, d3);
-    const double o2 = detail::orient3d_value(a, b, p, d3);
-    const double o3 = detail::orient3d_value(a, b, d2, p);
-    const unsigned neg =
-        unsigned((o0 < 0) & (n0 != prev)) | unsigned((o1 < 0) & (n1 != prev)) << 1 |
-        unsigned((o2 < 0) & (n2 != prev)) << 2 | unsigned((o3 < 0) & (n3 != prev)) << 3;
-    const unsigned start = unsigned(xorshift(rng_) & 3u);
-    ++steps;
-    if (neg == 0) {
-      // orient3d_value is orient3d_filter's determinant: beyond the static bound its sign is
-      // exact, so p is strictly inside c (cert_eps is 0 unless the bound holds for p).
-      if (certified != nullptr)
-        *certified =
-            cert_eps > 0 && o0 > cert_eps && o1 > cert_eps && o2 > cert_eps && o3 > cert_eps;
-      break;
-    }
-    const unsigned k = (start + unsigned(__builtin_ctz(((neg | neg << 4) >> start) & 15u))) & 3u;
-    prev = c;
-    c = cn[k] >> 2;
-  }
+  bool cert = false;
+#ifdef TESSERA_T3_WALK_AVX2
+  if (avx2::kWalkAvx2)
+    c = avx2::walk(p, c, cell_vertex_.data(), cell_neighbor_.data(), points_.data(), rng_, steps,
+                   cert_eps, cert);
+  else
+#endif
+    c = walk_loop(c, cell_vertex_.data(), cell_neighbor_.data(), points_.data(), rng_, steps,
+                  cert_eps, cert,
+                  [&p](const Point3& a, const Point3& b, const Point3& cc, const Point3& d,
+                       double eps, bool& above) {
+                    return orient4_scalar(p, a, b, cc, d, eps, above);
+                  });
+  if (certified != nullptr) *certified = cert;
   if (steps >= std::uint64_t(INEXACT_WALK_STEPS)) ++counters_.exact_walk_restarts;
   counters_.walk_steps += steps;
   return c;
@@ -113,6 +155,10 @@ Location Triangulation3::locate_(const Point3& p, Index hint, bool slot_point) c
     loc.type = LocateType::in_cell;
     return loc;
   }
+  // Slot points are in the batch's box: orient_slots_ may use its exact small-integer path.
+  auto orient = [&](const Point3& a, const Point3& b, const Point3& cc, const Point3& d) {
+    return slot_point ? orient_slots_(a, b, cc, d) : orient_(a, b, cc, d);
+  };
   Index prev = NONE;
   for (std::uint64_t step = 0;; ++step) {
     ++counters_.walk_steps;
@@ -123,7 +169,7 @@ Location Triangulation3::locate_(const Point3& p, Index hint, bool slot_point) c
     if (inf >= 0) {
       Point3 q[4];
       for (int k = 0; k < 4; ++k) q[k] = k == inf ? p : points_[cv[k]];
-      if (orient_(q[0], q[1], q[2], q[3]) == Sign::POSITIVE) {
+      if (orient(q[0], q[1], q[2], q[3]) == Sign::POSITIVE) {
         loc.cell = c;
         loc.type = LocateType::outside_hull;
         return loc;
@@ -149,7 +195,7 @@ Location Triangulation3::locate_(const Point3& p, Index hint, bool slot_point) c
       if (n == prev) continue;  // we crossed it strictly: p is on this side
       const Point3* save = q[k];
       q[k] = &p;
-      const Sign o = orient_(*q[0], *q[1], *q[2], *q[3]);
+      const Sign o = orient(*q[0], *q[1], *q[2], *q[3]);
       q[k] = save;
       if (o == Sign::NEGATIVE) {
         if (is_infinite_cell(n)) {

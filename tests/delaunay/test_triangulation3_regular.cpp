@@ -5,6 +5,7 @@
 #include <doctest/doctest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <random>
 #include <set>
@@ -328,4 +329,114 @@ TEST_CASE("triangulation3 filters: power filter agrees with kernel::power_test3"
   }
   CHECK(decided > 50000);
   CHECK(near > 1000);
+}
+
+TEST_CASE("triangulation3 filters: the small-integer batch forms agree with the kernel") {
+  // The forms used when a batch's coordinates are integers in a box at most 256 wide
+  // (static_exact_insphere_): the orientation in plain double, the perturbation with one integer
+  // key per point, the coplanar in-circle test in int64. Degenerate input on purpose: small
+  // boxes (many exact zeros), boxes of width exactly 256, coplanar points on axis and diagonal
+  // planes, offsets so that the coordinates are not near 0.
+  namespace dd = tessera::delaunay::detail;
+  std::mt19937_64 rng(7);
+  const int iterations = int(scaled(300000));
+  long coplanar = 0, cocircular = 0, zeros = 0, orients = 0;
+  for (int it = 0; it < iterations; ++it) {
+    const int R = it % 3 == 0 ? 3 : (it % 3 == 1 ? 8 : 256);
+    const int off = int(rng() % 1000) - 500;
+    std::uniform_int_distribution<int> u(0, R);
+    auto pt = [&] { return Point3{double(u(rng) + off), double(u(rng) - off), double(u(rng) + 2 * off)}; };
+    auto distinct = [](const Point3* p, int n) {
+      for (int i = 0; i < n; ++i)
+        for (int j = 0; j < i; ++j)
+          if (p[i] == p[j]) return false;
+      return true;
+    };
+    Point3 p[4];
+    const int mode = int(rng() % 3);
+    for (auto& x : p) {
+      x = pt();
+      if (mode == 0) x.z = p[0].z;
+      else if (mode == 1) x.y = p[0].y;
+      else if (x.z = p[0].z + (x.x - p[0].x); std::fabs(x.z - p[0].z) > R) x.z = p[0].z;
+    }
+    if (distinct(p, 4) && kernel::orient3d(p[0], p[1], p[2], p[3]) == Sign::ZERO &&
+        kernel::coplanar_orient(p[0], p[1], p[2]) != Sign::ZERO) {
+      bool ok = false;
+      const Sign a = dd::coplanar_circle_perturbed_small_batch(p[0], p[1], p[2], p[3], ok);
+      REQUIRE(ok);
+      REQUIRE(a == kernel::coplanar_side_of_bounded_circle_perturbed(p[0], p[1], p[2], p[3]));
+      ++coplanar;
+      cocircular += kernel::coplanar_side_of_bounded_circle(p[0], p[1], p[2], p[3]) == Sign::ZERO;
+    }
+    Point3 q[5];
+    for (auto& x : q) x = pt();
+    const Sign o = kernel::orient3d(q[0], q[1], q[2], q[3]);
+    if (o == Sign::ZERO || !distinct(q, 5)) continue;
+    if (o == Sign::NEGATIVE) std::swap(q[0], q[1]);
+    REQUIRE(dd::orient3d_small_batch(q[0], q[1], q[4], q[3]) == kernel::orient3d(q[0], q[1], q[4], q[3]));
+    ++orients;
+    if (kernel::insphere(q[0], q[1], q[2], q[3], q[4]) != Sign::ZERO) continue;
+    REQUIRE(dd::insphere_perturbation_small_batch(q[0], q[1], q[2], q[3], q[4]) ==
+            kernel::insphere_perturbed(q[0], q[1], q[2], q[3], q[4]));
+    ++zeros;
+  }
+  // Exact zeros across the whole 256-wide box, where the keys' digits are used in full: points
+  // on the sphere (and on the circles) of radius 125 about an integer centre.
+  std::vector<Point3> sphere, circle[3];  // circle k: in the plane of constant coordinate k
+  for (int x = -125; x <= 125; ++x)
+    for (int y = -125; y <= 125; ++y) {
+      const int z2 = 125 * 125 - x * x - y * y;
+      if (z2 < 0) continue;
+      const int z = int(std::lround(std::sqrt(double(z2))));
+      if (z * z != z2) continue;
+      for (const int sz : {z, -z}) {
+        sphere.push_back(Point3{double(x + 300), double(y - 700), double(sz + 41)});
+        if (sz == 0) break;
+      }
+      if (z == 0) {
+        circle[0].push_back(Point3{41.0, double(x + 300), double(y - 700)});
+        circle[1].push_back(Point3{double(y - 700), 41.0, double(x + 300)});
+        circle[2].push_back(Point3{double(x + 300), double(y - 700), 41.0});
+      }
+    }
+  REQUIRE(sphere.size() > 100);
+  REQUIRE(circle[0].size() >= 20);
+  long wide_zeros = 0, wide_cocircular = 0;
+  for (int it = 0; it < int(scaled(20000)); ++it) {
+    Point3 q[5];
+    for (auto& x : q) x = sphere[rng() % sphere.size()];
+    const Sign o = kernel::orient3d(q[0], q[1], q[2], q[3]);
+    bool ok5 = o != Sign::ZERO;
+    for (int i = 0; i < 5 && ok5; ++i)
+      for (int j = 0; j < i; ++j) ok5 = ok5 && !(q[i] == q[j]);
+    if (ok5) {
+      if (o == Sign::NEGATIVE) std::swap(q[0], q[1]);
+      REQUIRE(kernel::insphere(q[0], q[1], q[2], q[3], q[4]) == Sign::ZERO);
+      REQUIRE(dd::insphere_perturbation_small_batch(q[0], q[1], q[2], q[3], q[4]) ==
+              kernel::insphere_perturbed(q[0], q[1], q[2], q[3], q[4]));
+      ++wide_zeros;
+    }
+    Point3 c[4];
+    const auto& plane = circle[it % 3];
+    for (auto& x : c) x = plane[rng() % plane.size()];
+    bool ok4 = kernel::coplanar_orient(c[0], c[1], c[2]) != Sign::ZERO;
+    for (int i = 0; i < 4 && ok4; ++i)
+      for (int j = 0; j < i; ++j) ok4 = ok4 && !(c[i] == c[j]);
+    if (ok4) {
+      bool ok = false;
+      REQUIRE(dd::coplanar_circle_perturbed_small_batch(c[0], c[1], c[2], c[3], ok) ==
+              kernel::coplanar_side_of_bounded_circle_perturbed(c[0], c[1], c[2], c[3]));
+      REQUIRE(ok);
+      ++wide_cocircular;
+    }
+  }
+  CHECK(wide_zeros > 1000);
+  CHECK(wide_cocircular > 1000);
+  // Each form was exercised, its degenerate branch included.
+  CHECK(coplanar > iterations / 20);
+  CHECK(cocircular > 0);
+  CHECK(orients > iterations / 4);
+  CHECK(zeros > 0);
+  MESSAGE("coplanar ", coplanar, " (cocircular ", cocircular, "), orientations ", orients, ", exact in-sphere zeros ", zeros);
 }

@@ -398,8 +398,9 @@ class Triangulation3 {
   /// Conflict test of vertex v's point against cell c (anatomy.h "Conflict").
   bool in_conflict_(Index c, Index v) const;
   /// Bowyer-Watson search: from `seed` (already known in conflict) fills conflict_cells_ and
-  /// boundary_facets_, marking MARK_CONFLICT (and MARK_TESTED on rejected neighbours). With
-  /// seed == NONE it grows the region already in conflict_cells_ (cells marked MARK_CONFLICT).
+  /// boundary_facets_, marking MARK_CONFLICT (and MARK_TESTED on rejected neighbours, possibly on
+  /// region cells too). With seed == NONE it grows the region already in conflict_cells_ (cells
+  /// marked MARK_CONFLICT).
   void find_conflicts_(Index seed, Index v);
   /// Re-triangulates the marked conflict region by starring its boundary from vertex v:
   /// precondition: conflict_cells_ / boundary_facets_ describe a region star-shaped from v
@@ -426,6 +427,10 @@ class Triangulation3 {
   Index random_cell_hint_() const;
   /// orient3d with the in-line filter of triangulation3_filters.h and the kernel fallback.
   Sign orient_(const Point3& a, const Point3& b, const Point3& c, const Point3& d) const;
+  /// orient_ on four points of vertex slots (during a batch they are all in its box): with
+  /// static_exact_insphere_ the plain double value, which is exact there (triangulation3_filters.h,
+  /// orient3d_small_batch), else orient_.
+  Sign orient_slots_(const Point3& a, const Point3& b, const Point3& c, const Point3& d) const;
   /// insphere_perturbed with the in-line filter, a small-integer exact path and the kernel.
   Sign insphere_(const Point3& a, const Point3& b, const Point3& c, const Point3& d,
                  const Point3& e) const;
