@@ -100,12 +100,16 @@ int run(const Options& o) {
     j["duplicates"] = s.duplicates;
     j["finite_cells"] = s.finite_cells;
     j["memory_bytes"] = s.memory_bytes;
-    // Triangulation3 runs its own in-line filters for orient3d / insphere on the hot path and
-    // calls the kernel only when they fail; those in-line counts are reported separately (the
-    // kernel's own counters are in "predicates").
+    // Triangulation3 runs its own in-line filters for orient3d / insphere / power_test3 on the
+    // hot path and calls the kernel only when they fail; those in-line counts are reported
+    // separately (the kernel's own counters are in "predicates").
     j["triangulation_filters"] = {
         {"orient3d", {{"calls", s.orient_calls}, {"filter_failures", s.orient_filter_failures}}},
-        {"insphere", {{"calls", s.insphere_calls}, {"filter_failures", s.insphere_filter_failures}}},
+        {"insphere",
+         {{"calls", s.insphere_calls},
+          {"filter_failures", s.insphere_filter_failures},
+          {"perturbed", s.insphere_perturbed}}},
+        {"power_test3", {{"calls", s.power_calls}, {"filter_failures", s.power_filter_failures}}},
         {"walk_steps", s.walk_steps}};
     if (o.validate) {
       delaunay::Triangulation3Report rep;

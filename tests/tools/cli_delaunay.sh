@@ -12,9 +12,11 @@ json_check "$WORK/u.json" "j['triangulation_filters']['insphere']['calls']>0" "i
 
 expect_exit 0 "3D grid (degenerate: cospherical and coplanar subsets)" -- "$T" --random 1000 --distribution grid --validate --quiet --stats-json "$WORK/g.json"
 json_check "$WORK/g.json" "j['vertices']==1000 and j['valid'] is True" "grid triangulated"
+json_check "$WORK/g.json" "j['triangulation_filters']['insphere']['perturbed']>0" "grid: cospherical zeros decided by the perturbation"
 expect_exit 0 "3D sphere" -- "$T" --random 2000 --distribution sphere --validate --quiet
 expect_exit 0 "3D weighted gaussian" -- "$T" --random 3000 --distribution gaussian --weighted --max-weight 1e-3 --validate --quiet --stats-json "$WORK/w.json"
 json_check "$WORK/w.json" "j['vertices']+j['hidden_points']+j['duplicates']==3000 and j['valid'] is True" "weighted accounting"
+json_check "$WORK/w.json" "j['triangulation_filters']['power_test3']['calls']>0 and j['triangulation_filters']['insphere']['calls']==0" "weighted: power-test counters"
 expect_exit 0 "4D uniform, validated" -- "$T" --dim 4 --random 800 --validate --quiet --stats-json "$WORK/d4.json"
 json_check "$WORK/d4.json" "j['dim']==4 and j['vertices']==800 and j['valid'] is True" "4D counts"
 expect_exit 0 "4D weighted" -- "$T" --dim 4 --random 500 --weighted --max-weight 1e-2 --validate --quiet
