@@ -436,6 +436,7 @@ void Triangulation3::find_conflicts_(Index seed, Index v) {
     }
   }
 #endif
+  const bool staged = static_insphere_eps_ > 0;  // batch insertion (always so when `exact`)
   const double static_eps = exact ? 0.0 : static_insphere_eps_;
   const double static_peps = static_power_eps_;
   conflict_search(conflict_cells_, boundary_facets_, search_scratch_, nq, cnb, cvx, cmk,
@@ -443,7 +444,7 @@ void Triangulation3::find_conflicts_(Index seed, Index v) {
     if (!regular && low_slots(nv)) [[likely]] {
       const Point3 &qa = pts[nv[0]], &qb = pts[nv[1]], &qc = pts[nv[2]], &qd = pts[nv[3]];
       // The static stage in line (batch insertion); insphere_ for everything else.
-      const int st = static_eps > 0 || exact ? static_sphere_sign(qa, qb, qc, qd, p, static_eps) : 0;
+      const int st = staged ? static_sphere_sign(qa, qb, qc, qd, p, static_eps) : 0;
       if (st != 0) [[likely]] {
         ++fast_sphere;
         return st > 0;
