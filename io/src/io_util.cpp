@@ -126,25 +126,33 @@ std::string gunzip(std::string_view data, std::size_t max_out, const std::string
   z_stream zs{};
   // windowBits 15 + 32: detect gzip or zlib headers automatically.
   if (inflateInit2(&zs, 15 + 32) != Z_OK) throw InternalError("zlib inflateInit2 failed");
-  std::string out;
   std::size_t in_pos = 0;
-  bool ended = false;
   constexpr std::size_t kChunk = std::numeric_limits<uInt>::max() / 2;
-  while (out.size() < max_out) {
+  auto refill = [&] {
     if (zs.avail_in == 0 && in_pos < data.size()) {
-      std::size_t n = std::min(kChunk, data.size() - in_pos);
+      const std::size_t n = std::min(kChunk, data.size() - in_pos);
       zs.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(data.data() + in_pos));
       zs.avail_in = static_cast<uInt>(n);
       in_pos += n;
     }
-    std::size_t old = out.size();
+  };
+  auto input_done = [&] { return zs.avail_in == 0 && in_pos >= data.size(); };
+  auto fail_z = [&](const char* what) {
+    inflateEnd(&zs);
+    fail(where, what);
+  };
+  std::string out;
+  bool ended = false;
+  while (out.size() < max_out) {
+    refill();
+    const std::size_t old = out.size();
     // Grow geometrically but never beyond max_out (a header may promise a huge size).
     std::size_t want = std::min<std::size_t>(max_out - old, std::max<std::size_t>(old, 1 << 16));
     want = std::min(want, kChunk);
     out.resize(old + want);
     zs.next_out = reinterpret_cast<Bytef*>(out.data() + old);
     zs.avail_out = static_cast<uInt>(want);
-    int rc = inflate(&zs, Z_NO_FLUSH);
+    const int rc = inflate(&zs, Z_NO_FLUSH);
     out.resize(old + (want - zs.avail_out));
     if (rc == Z_STREAM_END) {
       // Concatenated gzip members: skip padding zeros, continue if another member follows.
@@ -152,32 +160,39 @@ std::string gunzip(std::string_view data, std::size_t max_out, const std::string
       while (rest_pos < data.size() && data[rest_pos] == '\0') ++rest_pos;
       if (rest_pos + 2 <= data.size() && is_gzip(data.substr(rest_pos))) {
         inflateReset(&zs);
-        zs.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(data.data() + rest_pos));
-        std::size_t n = std::min(kChunk, data.size() - rest_pos);
-        zs.avail_in = static_cast<uInt>(n);
-        in_pos = rest_pos + n;
+        zs.avail_in = 0;
+        in_pos = rest_pos;
         continue;
       }
       ended = true;
       break;
     }
     if (rc == Z_BUF_ERROR) {
-      if (zs.avail_in == 0 && in_pos >= data.size()) {
-        inflateEnd(&zs);
-        fail(where, "truncated gzip data");
-      }
+      if (input_done()) fail_z("truncated gzip data");
       continue;  // needs more output space
     }
-    if (rc != Z_OK) {
-      inflateEnd(&zs);
-      fail(where, "corrupt gzip data");
-    }
-    if (zs.avail_in == 0 && in_pos >= data.size() && zs.avail_out != 0) {
-      inflateEnd(&zs);
-      fail(where, "truncated gzip data");
+    if (rc != Z_OK) fail_z("corrupt gzip data");
+    if (input_done() && zs.avail_out != 0) fail_z("truncated gzip data");
+  }
+  if (!ended) {
+    // max_out was reached inside a member: inflate the rest of that member into scratch space
+    // (not kept) up to its trailer, so that zlib checks its CRC-32 and length. Without this, a
+    // flipped bit that still decodes, or a cut trailer, would give unchecked bytes silently.
+    unsigned char scratch[1 << 14];
+    while (true) {
+      refill();
+      zs.next_out = scratch;
+      zs.avail_out = sizeof scratch;
+      const int rc = inflate(&zs, Z_NO_FLUSH);
+      if (rc == Z_STREAM_END) break;
+      if (rc == Z_BUF_ERROR) {
+        if (input_done()) fail_z("truncated gzip data");
+        continue;
+      }
+      if (rc != Z_OK) fail_z("corrupt gzip data");
+      if (input_done() && zs.avail_out != 0) fail_z("truncated gzip data");
     }
   }
-  (void)ended;
   inflateEnd(&zs);
   return out;
 }

@@ -56,6 +56,28 @@ TEST_CASE("io_util: gzip round trip, truncation and corruption") {
   IO_CHECK_INVALID(iod::gunzip(bad, data.size(), "bad.gz"), "bad.gz");
 }
 
+// Caught a bug: gunzip stopped as soon as it had max_out bytes, so the member's trailer (CRC-32
+// and length) was never read: a file cut inside its trailer, or with a checksum that does not
+// match, was accepted (an NRRD header asks for exactly the voxel bytes, so every NRRD hit this).
+TEST_CASE("io_util: gunzip checks the trailer even when it has all the bytes asked for") {
+  std::string data;
+  for (int k = 0; k < 5000; ++k) data += static_cast<char>(k * 7 % 13);
+  const std::string gz = iod::gzip_compress(data);
+  REQUIRE(gz.size() > 8);
+  for (std::size_t cut = 1; cut <= 8; ++cut)  // inside the 8-byte trailer
+    IO_CHECK_INVALID(iod::gunzip(gz.substr(0, gz.size() - cut), data.size(), "cut.gz"),
+                     "cut.gz: truncated gzip data");
+  std::string crc = gz;
+  crc[crc.size() - 8] = static_cast<char>(crc[crc.size() - 8] ^ 0x01);  // CRC-32, first byte
+  IO_CHECK_INVALID(iod::gunzip(crc, data.size(), "crc.gz"), "crc.gz: corrupt gzip data");
+  IO_CHECK_INVALID(iod::gunzip(crc, 10, "crc.gz"), "crc.gz: corrupt gzip data");
+  std::string len = gz;
+  len[len.size() - 4] = static_cast<char>(len[len.size() - 4] ^ 0x01);  // ISIZE
+  IO_CHECK_INVALID(iod::gunzip(len, data.size(), "len.gz"), "len.gz: corrupt gzip data");
+  CHECK(iod::gunzip(gz, 0, "x").empty());
+  CHECK(iod::gunzip(gz, 10, "x") == data.substr(0, 10));
+}
+
 TEST_CASE("io_util: extensions") {
   CHECK(iod::lower_extension("a/B.OBJ") == ".obj");
   CHECK(iod::lower_extension("x.inr.GZ") == ".inr.gz");

@@ -136,6 +136,15 @@ TEST_CASE("nrrd: errors") {
   IO_CHECK_INVALID(bad("NRRD0004\ntype: uchar\ndimension: 3\nsizes: 100000 100000 100000\nencoding: gzip\n\nxx"),
                    "header/data size mismatch");
   IO_CHECK_INVALID(bad("NRRD0004\ntype: uchar\ndimension: 3\nsizes: 4294967296 4294967296 4294967296\n\n"), "overflow");
+  // Caught a bug: the voxels of a gzip file were taken without reading the gzip trailer, so a
+  // file cut inside its trailer, or whose CRC-32 does not match its voxels, was accepted.
+  const std::string hdr = "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: gzip\n\n";
+  const std::string gz = iod::gzip_compress(std::string("\x01\x02\x03\x04\x05\x06\x07\x08", 8));
+  CHECK(bad(hdr + gz).labels == std::vector<std::int32_t>{1, 2, 3, 4, 5, 6, 7, 8});
+  IO_CHECK_INVALID(bad(hdr + gz.substr(0, gz.size() - 3)), "bad.nrrd: truncated gzip data");
+  std::string flipped = gz;
+  flipped[flipped.size() - 6] = static_cast<char>(flipped[flipped.size() - 6] ^ 0x10);
+  IO_CHECK_INVALID(bad(hdr + flipped), "bad.nrrd: corrupt gzip data");
 }
 
 TEST_CASE("nrrd: random and truncated input only ever throws InvalidInput") {

@@ -41,10 +41,12 @@ std::string directory_of(const std::string& path);
 bool is_gzip(std::string_view data);
 /// Compresses `data` into a gzip stream (zlib, default level).
 std::string gzip_compress(std::string_view data);
-/// Decompresses a gzip or zlib stream (concatenated gzip members are joined). Stops after
-/// `max_out` bytes of output (the rest is not inflated). A stream that ends cleanly early gives a
-/// shorter result (the caller compares sizes); a corrupt stream, or one cut before its end and
-/// before `max_out` bytes, throws InvalidInput "where: corrupt gzip data" / "truncated gzip data".
+/// Decompresses a gzip or zlib stream (concatenated gzip members are joined). Keeps at most
+/// `max_out` bytes of output; the rest of the member that reaches `max_out` is still inflated (and
+/// dropped) so that its CRC-32 and length are checked. A stream that ends cleanly early gives a
+/// shorter result (the caller compares sizes); a corrupt stream (bad data or checksum), or one cut
+/// anywhere before its trailer ends, throws InvalidInput "where: corrupt gzip data" / "truncated
+/// gzip data".
 std::string gunzip(std::string_view data, std::size_t max_out, const std::string& where);
 
 /// Line-by-line cursor over a text; strips a trailing '\r'; counts lines from 1.
