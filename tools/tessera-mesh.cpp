@@ -46,7 +46,23 @@ struct Options {
   double bounding_radius = 0;
   refine::MeshOptions mesh;
   bool list_implicit = false, quiet = false;
+  bool auto_vertex_budget = false;  // no --max-vertices: the budget was derived from memory
 };
+
+// Without --max-vertices, the vertex budget is what fits in memory, so that a domain far larger
+// than the sizes asked for (say a stray vertex 10^10 away in an OBJ file) stops with status
+// "vertex budget" instead of being killed when memory runs out. 2 KiB per vertex covers the
+// measured peaks (volume meshing with every optimizer: ~1.8 KB per vertex at 10^5 vertices,
+// 1.4 KB at 1.8 x 10^6; surface only ~1.4 KB). Returns true when the memory bound was lower than
+// the library's default and replaced it.
+bool memory_vertex_budget(std::size_t& max_vertices) {
+  const std::uint64_t mem = usable_memory_bytes();
+  if (mem == 0) return false;
+  const std::uint64_t fits = mem / 10 * 8 / 2048;
+  if (fits >= max_vertices) return false;
+  max_vertices = std::size_t(fits);
+  return true;
+}
 
 std::unique_ptr<oracles::Oracle> make_oracle(const Options& o) {
   const int given = int(!o.implicit.empty()) + int(!o.implicit_expr.empty()) + int(!o.surfaces.empty()) +
@@ -186,6 +202,10 @@ int run(Options& o) {
                                            ? delaunay::Triangulation3::Kind::regular
                                            : delaunay::Triangulation3::Kind::delaunay);
   refine::MeshResult r = refine::mesh_domain(complex, o.mesh);
+  if (r.status == refine::MeshStatus::VertexBudget && o.auto_vertex_budget)
+    log::warning("tessera-mesh: stopped at ", o.mesh.budget.max_vertices,
+                 " vertices, the default budget (what fits in memory): the sizes asked for are small "
+                 "for this domain's extent; --max-vertices raises the budget");
   nlohmann::json passes = nlohmann::json::array();
   double seconds_optimize = 0, min_dihedral_refined = 0;
   if (!optimizers.empty()) {
@@ -237,6 +257,7 @@ int run(Options& o) {
   j["max_surface_distance"] = s.max_surface_distance;
   j["max_center_distance"] = s.max_center_distance;
   j["status"] = refine::to_string(r.status);
+  j["max_vertices"] = o.mesh.budget.max_vertices;  // the vertex budget in force
   if (!o.image.empty()) j["image_interpolation"] = o.image_interpolation;  // the label function used
   j["encroachments"] = r.encroachments;
   j["sliver_steps"] = r.sliver_steps;
@@ -321,12 +342,15 @@ int main(int argc, char** argv) {
   app.add_option("--optimize", o.optimize, "optimizers, comma-separated: odt,lloyd,perturb,exude (run in that order)");
   app.add_option("--optimize-max-seconds", o.optimize_seconds, "time limit of the optimizers together (default: none)");
   app.add_option("--seed", o.mesh.seed, "seed of randomized choices");
-  app.add_option("--max-vertices", o.mesh.budget.max_vertices, "vertex budget (status 'vertex budget' when reached)");
+  app.add_option("--max-vertices", o.mesh.budget.max_vertices,
+                 "vertex budget (status 'vertex budget' when reached; default: what fits in 80% of the "
+                 "usable memory at 2 KiB per vertex, at most 50 million)");
   app.add_option("--max-seconds", o.mesh.budget.max_seconds, "time budget in seconds (status 'time budget')");
   app.add_flag("--validate", o.mesh.validate, "validate the triangulation at the end; exit 3 if invalid");
   app.add_option("--out", o.out, "output mesh (.mesh .vtu .msh; surfaces also .off .obj .ply .stl)");
   app.add_option("--stats-json", o.stats_json, "write statistics as JSON");
   app.add_flag("--quiet", o.quiet, "no progress on stderr");
   if (const auto status = tools::parse_command_line(app, argc, argv, "tessera-mesh")) return *status;
+  if (app.count("--max-vertices") == 0) o.auto_vertex_budget = memory_vertex_budget(o.mesh.budget.max_vertices);
   return tools::run_tool("tessera-mesh", [&] { return run(o); });
 }

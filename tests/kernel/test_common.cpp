@@ -53,6 +53,12 @@ TEST_CASE("common: logger levels and replaceable sink") {
   CHECK(std::string(log::level_name(log::Level::Progress)) == "progress");
 }
 
+TEST_CASE("common: usable memory is known here and holds what this process uses") {
+  const auto m = usable_memory_bytes();
+  CHECK(m > 0);
+  CHECK(m >= current_rss_bytes());
+}
+
 TEST_CASE("common: peak RSS is positive and grows with a large allocation") {
   const auto before = peak_rss_bytes();
   CHECK(before > 0);

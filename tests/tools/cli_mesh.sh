@@ -13,6 +13,10 @@ done
 expect_exit 0 "sphere surface" -- "$M" --implicit sphere --facet-size 0.1 --facet-distance 0.01 --surface-only --quiet --out "$WORK/sphere.off" --stats-json "$WORK/s.json"
 json_check "$WORK/s.json" "all(k in j for k in ['vertices','surface_facets','cells','components','euler_characteristic','manifold','watertight','min_facet_angle_deg','max_surface_distance','seconds_total','seconds_refine','seconds_optimize','peak_rss_bytes','status'])" "surface stats keys of the contract"
 json_check "$WORK/s.json" "j['components']==1 and j['euler_characteristic']==2 and j['manifold'] and j['watertight'] and j['status']=='done' and j['min_facet_angle_deg']>=30" "sphere topology and angle"
+# Without --max-vertices the budget is what fits in memory (2 KiB per vertex, 80%), at most 50M.
+json_check "$WORK/s.json" "0 < j['max_vertices'] <= 50000000 and j['max_vertices'] <= 0.8 * __import__('os').sysconf('SC_PHYS_PAGES') * __import__('os').sysconf('SC_PAGE_SIZE') / 2048 + 1" "default vertex budget fits in memory"
+expect_exit 0 "sphere surface, vertex budget" -- "$M" --implicit sphere --facet-size 0.02 --facet-distance 0.002 --surface-only --quiet --max-vertices 300 --stats-json "$WORK/sb.json"
+json_check "$WORK/sb.json" "j['status']=='vertex budget' and j['max_vertices']==300 and j['vertices']<=300" "--max-vertices stops refinement"
 [ -s "$WORK/sphere.off" ] && echo "ok: .off written" || { echo "FAIL: no .off"; failures=$((failures+1)); }
 
 expect_exit 0 "two spheres" -- "$M" --implicit two-spheres --facet-size 0.08 --facet-distance 0.008 --surface-only --quiet --stats-json "$WORK/two.json"

@@ -15,6 +15,10 @@ std::uint64_t peak_rss_bytes();
 /// Current resident set size of this process in bytes (Linux: VmRSS), 0 when unknown.
 std::uint64_t current_rss_bytes();
 
+/// Memory this process may use in bytes: the physical memory, or the cgroup (v2 memory.max, v1
+/// memory.limit_in_bytes) limit when that is lower (containers); 0 when unknown.
+std::uint64_t usable_memory_bytes();
+
 /// A wall-clock stopwatch started at construction.
 class Timer {
  public:
