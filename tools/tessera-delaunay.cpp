@@ -55,6 +55,20 @@ void write_cells(const std::string& path, const Points& points, const Cells& cel
   if (!out) throw InvalidInput("--out " + path + ": write failed");
 }
 
+// Refuses a point count whose triangulation cannot fit in memory, before allocating anything:
+// bytes per point measured with --stats-json peak RSS at 10^6 points (3D: 265 B uniform, 306 B
+// weighted; 4D: 1.3 KB), with margin.
+void check_memory(std::size_t n, int dim, const std::string& what) {
+  const double per_point = dim == 3 ? 400.0 : 1600.0;
+  const double need = per_point * double(n), have = double(usable_memory_bytes());
+  if (have > 0 && need > have) {
+    char msg[160];
+    std::snprintf(msg, sizeof msg, ": %zu points need about %.1f GiB for a %dD triangulation, usable memory is %.1f GiB",
+                  n, need / 1073741824.0, dim, have / 1073741824.0);
+    throw tools::UsageError(what + msg);
+  }
+}
+
 int run(const Options& o) {
   tools::configure_logging(o.quiet);
   if (o.dim != 3 && o.dim != 4) throw tools::UsageError("--dim " + std::to_string(o.dim) + ": expected 3 or 4");
@@ -66,7 +80,9 @@ int run(const Options& o) {
   io::PointSet ps;
   if (!o.input.empty()) {
     ps = io::read_xyz(o.input, o.dim, o.weighted);
+    check_memory(ps.size(), o.dim, o.input);
   } else {
+    check_memory(*o.random, o.dim, "--random " + std::to_string(*o.random));
     const auto dist = delaunay::parse_distribution(o.distribution);
     ps.dim = o.dim;
     ps.weighted = o.weighted;
@@ -175,7 +191,13 @@ int main(int argc, char** argv) {
   Options o;
   CLI::App app{"tessera-delaunay: 3D/4D Delaunay and regular triangulation of points"};
   app.add_option("--input", o.input, ".xyz file: 'x y z [w]' (3D) or 'x y z t [w]' (4D) per line");
-  app.add_option("--random", o.random, "triangulate N random points instead of a file");
+  app.add_option("--random", o.random, "triangulate N random points instead of a file")
+      ->check([](const std::string& v) {
+        const bool digits = !v.empty() && v.find_first_not_of("0123456789") == std::string::npos;
+        return digits && v.find_first_not_of('0') != std::string::npos
+                   ? std::string()
+                   : "expected a positive integer, got '" + v + "'";
+      });
   app.add_option("--seed", o.seed, "seed of --random (default 1)");
   app.add_option("--distribution", o.distribution, "uniform|gaussian|sphere|grid (default uniform)");
   app.add_option("--dim", o.dim, "3 or 4 (default 3)");

@@ -61,4 +61,11 @@ expect_stderr "cubic" "distribution message"
 expect_exit 2 "bad --dim" -- "$T" --random 10 --dim 5 --quiet
 expect_exit 2 "no input" -- "$T" --quiet
 expect_exit 2 "unknown flag" -- "$T" --random 10 --frobnicate
+# Caught bugs: a negative count wrapped to a huge size_t (internal error, exit 1), and a count
+# too large for memory died with "out of memory" (exit 1) after allocating.
+expect_exit 2 "negative --random" -- "$T" --random -5 --quiet
+expect_stderr "expected a positive integer, got '-5'" "negative count message"
+expect_exit 2 "zero --random" -- "$T" --random 0 --quiet
+expect_exit 2 "--random beyond memory" -- "$T" --random 5000000000000 --quiet
+expect_stderr "need about .* GiB for a 3D triangulation, usable memory is" "memory message"
 finish
