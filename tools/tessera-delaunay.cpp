@@ -191,13 +191,7 @@ int main(int argc, char** argv) {
   Options o;
   CLI::App app{"tessera-delaunay: 3D/4D Delaunay and regular triangulation of points"};
   app.add_option("--input", o.input, ".xyz file: 'x y z [w]' (3D) or 'x y z t [w]' (4D) per line");
-  app.add_option("--random", o.random, "triangulate N random points instead of a file")
-      ->check([](const std::string& v) {
-        const bool digits = !v.empty() && v.find_first_not_of("0123456789") == std::string::npos;
-        return digits && v.find_first_not_of('0') != std::string::npos
-                   ? std::string()
-                   : "expected a positive integer, got '" + v + "'";
-      });
+  app.add_option("--random", o.random, "triangulate N random points instead of a file")->check(tools::positive_integer);
   app.add_option("--seed", o.seed, "seed of --random (default 1)");
   app.add_option("--distribution", o.distribution, "uniform|gaussian|sphere|grid (default uniform)");
   app.add_option("--dim", o.dim, "3 or 4 (default 3)");

@@ -190,6 +190,15 @@ int run(Options& o) {
                  o.mesh.facet.size, " --facet-distance ", o.mesh.facet.distance,
                  " (bounding radius / 20 and a tenth of it)");
   }
+  // Admissible but outside the termination guarantees (Shewchuk; Oudot-Rineau-Yvinec): say so
+  // before a run that only a budget may end.
+  if (o.mesh.facet.angle_deg > 30 && o.mesh.facet.angle_deg < 60)
+    log::warning("tessera-mesh: --facet-angle ", o.mesh.facet.angle_deg,
+                 " > 30: refinement may not terminate (the vertex or time budget then stops it)");
+  const double rho = o.mesh.cell.radius_edge_ratio;
+  if (!o.mesh.surface_only && rho >= refine::kMinRadiusEdgeRatio && rho < 2)
+    log::warning("tessera-mesh: --cell-radius-edge-ratio ", rho,
+                 " < 2: refinement may not terminate (the vertex or time budget then stops it)");
   if (!o.quiet) {
     o.mesh.progress = [](const refine::MeshProgress& p) {
       log::progress("tessera-mesh: ", p.phase, ": ", p.vertices, " vertices, ", p.surface_facets,
@@ -344,7 +353,8 @@ int main(int argc, char** argv) {
   app.add_option("--seed", o.mesh.seed, "seed of randomized choices");
   app.add_option("--max-vertices", o.mesh.budget.max_vertices,
                  "vertex budget (status 'vertex budget' when reached; default: what fits in 80% of the "
-                 "usable memory at 2 KiB per vertex, at most 50 million)");
+                 "usable memory at 2 KiB per vertex, at most 50 million)")
+      ->check(tools::positive_integer);
   app.add_option("--max-seconds", o.mesh.budget.max_seconds, "time budget in seconds (status 'time budget')");
   app.add_flag("--validate", o.mesh.validate, "validate the triangulation at the end; exit 3 if invalid");
   app.add_option("--out", o.out, "output mesh (.mesh .vtu .msh; surfaces also .off .obj .ply .stl)");

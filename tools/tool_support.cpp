@@ -28,6 +28,12 @@ int run_tool(const char* tool, const std::function<int()>& body) {
   }
 }
 
+std::string positive_integer(const std::string& value) {
+  const bool digits = !value.empty() && value.find_first_not_of("0123456789") == std::string::npos;
+  if (digits && value.find_first_not_of('0') != std::string::npos) return {};
+  return "expected a positive integer, got '" + value + "'";
+}
+
 std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv, const char* tool) {
   try {
     app.parse(argc, argv);

@@ -31,6 +31,10 @@ int run_tool(const char* tool, const std::function<int()>& body);
 /// stderr as "<tool>: error: <what>".
 std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv, const char* tool);
 
+/// CLI11 check for counts: the value must be a positive decimal integer ("" when it is, else the
+/// message). Needed because CLI11 converts "-5" into a size_t by wrapping it.
+std::string positive_integer(const std::string& value);
+
 /// Per-predicate counters as JSON: {"orient3d": {"calls":..,"filter_failures":..,"exact":..,
 /// "perturbed":..}, ...}, predicates with zero calls omitted.
 nlohmann::json predicate_stats_json();

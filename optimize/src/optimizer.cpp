@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <string>
 #include <sstream>
 
 #include "tessera/common/error.h"
@@ -43,6 +45,9 @@ OptimizeReport optimize_mesh(refine::MeshComplex& complex, const OptimizeOptions
   std::sort(seq.begin(), seq.end());
   if (needs_regular(seq) && !complex.triangulation().is_regular())
     throw InvalidInput("optimize: exude needs a regular mesh complex");
+  if (!(std::isfinite(options.max_seconds) && options.max_seconds >= 0))
+    throw InvalidInput("optimize: time limit = " + std::to_string(options.max_seconds) +
+                       ": must be finite and >= 0 seconds (0 = no limit)");
   Relocator r(complex);
   r.min_facet_angle_deg = options.facet_angle_deg;
   r.allow_surface_flips = options.allow_surface_flips;

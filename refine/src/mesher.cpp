@@ -279,7 +279,9 @@ void Refiner::refine_cell(Index c) {
 }
 
 bool Refiner::out_of_budget() {
-  if (dt_.number_of_vertices() >= opt_.budget.max_vertices + far_count_) {
+  // Far vertices are not counted (compared as a difference, so that a huge budget cannot wrap).
+  const std::size_t n = dt_.number_of_vertices();
+  if (n >= far_count_ && n - far_count_ >= opt_.budget.max_vertices) {
     status_ = MeshStatus::VertexBudget;
     return true;
   }
@@ -413,6 +415,7 @@ MeshResult mesh_domain(const oracles::Oracle& oracle, const MeshOptions& options
 MeshResult mesh_domain(MeshComplex& complex, const MeshOptions& options) {
   validate(options.facet);
   if (!options.surface_only) validate(options.cell);
+  validate(options.budget);
   // The refiner reads only changes(): no operation history while it runs (restored after, for
   // the optimizers that may follow on the same complex).
   struct HistoryOff {

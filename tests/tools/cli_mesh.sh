@@ -17,6 +17,21 @@ json_check "$WORK/s.json" "j['components']==1 and j['euler_characteristic']==2 a
 json_check "$WORK/s.json" "0 < j['max_vertices'] <= 50000000 and j['max_vertices'] <= 0.8 * __import__('os').sysconf('SC_PHYS_PAGES') * __import__('os').sysconf('SC_PAGE_SIZE') / 2048 + 1" "default vertex budget fits in memory"
 expect_exit 0 "sphere surface, vertex budget" -- "$M" --implicit sphere --facet-size 0.02 --facet-distance 0.002 --surface-only --quiet --max-vertices 300 --stats-json "$WORK/sb.json"
 json_check "$WORK/sb.json" "j['status']=='vertex budget' and j['max_vertices']==300 and j['vertices']<=300" "--max-vertices stops refinement"
+# Caught bugs: "--max-vertices -1" wrapped to a huge size_t, and the budget test
+# (vertices >= budget + far vertices) wrapped with it, stopping at once with status 'vertex
+# budget' (exit 0); 0 did the same; negative or NaN time limits were taken as "no limit"; a
+# radius-edge bound below the regular tetrahedron's could never be met (ran until the budget).
+expect_exit 2 "negative --max-vertices" -- "$M" --implicit sphere --facet-size 0.2 --quiet --max-vertices -1
+expect_stderr "expected a positive integer, got '-1'" "vertex budget message"
+expect_exit 2 "zero --max-vertices" -- "$M" --implicit sphere --facet-size 0.2 --quiet --max-vertices 0
+expect_exit 2 "negative --max-seconds" -- "$M" --implicit sphere --facet-size 0.2 --quiet --max-seconds -1
+expect_stderr "time budget = -1" "time budget message"
+expect_exit 2 "NaN --optimize-max-seconds" -- "$M" --implicit sphere --facet-size 0.2 --quiet --optimize odt --optimize-max-seconds nan
+expect_stderr "optimize: time limit = nan" "optimizer time limit message"
+expect_exit 2 "radius-edge ratio below the regular tetrahedron's" -- "$M" --implicit sphere --facet-size 0.2 --quiet --cell-radius-edge-ratio 0.5
+expect_stderr "sqrt\(6\)/4" "radius-edge ratio message"
+expect_exit 0 "radius-edge ratio 1.5 with a budget: warned, stopped" -- "$M" --implicit sphere --facet-size 0.2 --facet-distance 0.02 --quiet --cell-radius-edge-ratio 1.5 --max-vertices 2000
+expect_stderr "< 2: refinement may not terminate" "termination warning"
 [ -s "$WORK/sphere.off" ] && echo "ok: .off written" || { echo "FAIL: no .off"; failures=$((failures+1)); }
 
 expect_exit 0 "two spheres" -- "$M" --implicit two-spheres --facet-size 0.08 --facet-distance 0.008 --surface-only --quiet --stats-json "$WORK/two.json"

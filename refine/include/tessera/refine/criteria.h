@@ -71,8 +71,15 @@ struct Budget {
 /// Checks the values (finite, non-negative, angle < 60 degrees since no triangle has a larger
 /// minimum angle, ratio either 0 or > 0) and throws tessera::InvalidInput naming the criterion.
 void validate(const FacetCriteria& c);
-/// Checks the values of cell criteria; throws tessera::InvalidInput naming the criterion.
+/// Checks the values of cell criteria; throws tessera::InvalidInput naming the criterion. The
+/// radius-edge ratio must be 0 (no bound) or at least kMinRadiusEdgeRatio.
 void validate(const CellCriteria& c);
+/// Checks a budget (max_vertices > 0, max_seconds finite and >= 0); throws tessera::InvalidInput.
+void validate(const Budget& b);
+
+/// sqrt(6)/4 (rounded up), the radius-edge ratio of the regular tetrahedron, the smallest of any
+/// tetrahedron: a bound below it can never be met.
+inline constexpr double kMinRadiusEdgeRatio = 0.61238;
 
 /// The facet size bound at p: size_field(p) if set, else `size` (0 = unbounded).
 double facet_size_at(const FacetCriteria& c, const Point3& p);
