@@ -13,6 +13,7 @@
 #include "tessera/common/error.h"
 #include "tessera/delaunay/spatial_sort.h"
 #include "tessera/kernel/predicates.h"
+#include "huge_pages.h"
 #include "triangulation3_filters.h"
 
 namespace tessera::delaunay {
@@ -280,6 +281,13 @@ std::vector<Index> Triangulation3::insert_batch_(std::span<const Point3> points,
   // memory (points_, vertex_cell_): input point order[r] becomes vertex base + r.
   // (add_vertex_ in bulk: one resize per array instead of a push_back per array and point)
   const std::size_t nb0 = points_.size(), nadd = order.size();
+  // Huge pages (advise_huge_pages) for the vertex arrays read at random by the search and the
+  // star, before their fill below (which touches the new slots nb0..nv - 1 exactly).
+  detail::advise_huge_pages(points_, nb0, nv);
+  detail::advise_huge_pages(weights_, nb0, nv);
+  detail::advise_huge_pages(vertex_cell_, nb0, nv);
+  detail::advise_huge_pages(hidden_next_, nb0, nv);
+  detail::advise_huge_pages(vertex_tag_, nb0 + 2, nv + 2);
   points_.resize(nb0 + nadd);
   vertex_cell_.resize(nb0 + nadd, NONE);
   vertex_state_.resize(nb0 + nadd, VertexState::pending);
@@ -290,6 +298,19 @@ std::vector<Index> Triangulation3::insert_batch_(std::span<const Point3> points,
     hidden_next_.resize(nb0 + nadd, NONE);
     for (std::size_t r = 0; r < nadd; ++r)
       weights_[nb0 + r] = weights != nullptr ? weights[order[r]] : 0.0;
+  }
+  // Huge pages for the cell arrays, which the insertions read at random (advise_huge_pages; the
+  // vertex arrays were advised before their fill above). They are filled in order from the
+  // front as cells are created: advised up to a low estimate of the cells the batch makes, 5.5
+  // per point (measured: 5.9 on integer grids, 6.4 per vertex and 5.8 per point with uniform
+  // weights in [0,1e-4), 6.7 uniform), so that the last, partly used huge page is rarely one of
+  // them; points on a sphere (3 per point) or heavily hidden weighted points make fewer, and
+  // then up to 2 MiB per array is resident unused.
+  {
+    const std::size_t c0 = cell_mark_.size(), c1 = c0 + std::size_t(5.5 * double(nadd));
+    detail::advise_huge_pages(cell_vertex_, 4 * c0, 4 * c1);
+    detail::advise_huge_pages(cell_neighbor_, 4 * c0, 4 * c1);
+    detail::advise_huge_pages(cell_mark_, c0, c1);
   }
 
   // Static in-sphere bound for the batch (Meyer & Pion's static filters, as CGAL's Epick):
