@@ -11,6 +11,7 @@
 #include <utility>
 
 #include "tessera/common/error.h"
+#include "huge_pages.h"
 #include "triangulation4_filters.h"
 #include "tessera/delaunay/spatial_sort.h"
 #include "tessera/delaunay/triangulation4.h"
@@ -60,7 +61,6 @@ bool extends_basis(const std::vector<Point4>& basis, const Point4& p) {
   }
 }
 
-
 }  // namespace
 
 Triangulation4::Triangulation4(const Triangulation4Options& options) : options_(options) {
@@ -99,10 +99,7 @@ Index Triangulation4::append_vertex(const Point4& p, double w, Index ext) {
   wbox_lo_ = std::min(wbox_lo_, w);
   wbox_hi_ = std::max(wbox_hi_, w);
   static_eps_ = detail::static_sphere4_eps(box_lo_, box_hi_, wbox_lo_, wbox_hi_, options_.weighted);
-  if (options_.weighted) {
-    wts_.push_back(w);
-    vertex_stamp_.push_back(0);
-  }
+  if (options_.weighted) wts_.push_back(w);
   vertex_cell_.push_back(NONE);
   status_.push_back(std::uint8_t(VertexStatus4::Pending));
   ext_of_.push_back(ext);
@@ -135,6 +132,13 @@ std::array<Index, 5> Triangulation4::cell(Index c) const {
   return {vertex(c, 0), vertex(c, 1), vertex(c, 2), vertex(c, 3), vertex(c, 4)};
 }
 
+void Triangulation4::reserve_cells(std::size_t k) {
+  if (10 * k <= cells_.capacity()) return;
+  cells_.reserve(10 * k);
+  // The array is filled from the front: huge pages for all of it (huge_pages.h).
+  detail::advise_huge_pages(cells_, 0, cells_.capacity());
+}
+
 Index Triangulation4::new_cell() {
   if (!free_cells_.empty()) {
     const Index c = free_cells_.back();
@@ -147,7 +151,7 @@ Index Triangulation4::new_cell() {
   if (cells_.size() == cells_.capacity()) {
     // Grow by a quarter rather than doubling: this array is most of the memory.
     const std::size_t more = cells_.size() / 40 + 64;
-    cells_.reserve(cells_.size() + 10 * more);
+    reserve_cells(cells_.size() / 10 + more);
   }
   cells_.resize(cells_.size() + 10, NONE);
   return c;
@@ -160,7 +164,7 @@ void Triangulation4::append_cells(std::size_t k, Index* out) {
   if (cells_.size() + 10 * k > cells_.capacity()) {
     // Grow by a quarter rather than doubling: this array is most of the memory.
     const std::size_t more = std::max(cells_.size() / 40 + 64, k);
-    cells_.reserve(cells_.size() + 10 * more);
+    reserve_cells(cells_.size() / 10 + more);
   }
   cells_.resize(cells_.size() + 10 * k, NONE);
   for (std::size_t i = 0; i < k; ++i) out[i] = Index(c0 + i);
@@ -256,17 +260,14 @@ void Triangulation4::insert(std::span<const Point4> points, std::span<const doub
   // Expected size for uniform points: ~31.8 cells per vertex in 4D; reserving avoids the
   // doubling of the largest array at its peak.
   if (!built_ || num_live_ < n) {
-    cells_.reserve(cells_.size() + 10 * (32 * n + 64));
+    reserve_cells(cells_.size() / 10 + 32 * n + 64);
   }
   pts_.reserve(base + n);
   vertex_cell_.reserve(base + n);
   status_.reserve(base + n);
   ext_of_.reserve(base + n);
   int_of_.resize(base + n, NONE);
-  if (options_.weighted) {
-    wts_.reserve(base + n);
-    vertex_stamp_.reserve(base + n);
-  }
+  if (options_.weighted) wts_.reserve(base + n);
 
   // Internal numbers follow the insertion order.
   std::vector<Index> order;

@@ -84,15 +84,31 @@ void Triangulation4::insert_vertex(Index v, Index hint_cell) {
 
   find_conflicts(c0, v);
 
+  const Index nl = star_conflicts(v);
+  glue_new_cells(nl);
+
   if (options_.weighted) {
-    removed_vertices_.clear();
+    // Vertices of the conflict region that no new cell uses are now hidden (regular
+    // triangulations only: in the lifted picture the new point's lower-hull facets swallow them).
+    // The new cells' vertices are v and the boundary vertices, which are exactly the vertices
+    // star_conflicts() gave a local id: tag tb + l with l < nl (tb its tag base). The conflict
+    // cells are still intact (the new cells took slots freed by earlier insertions).
+    const Index tb = tag_base_ - nl;
+    const Index* const vt = vertex_tag_.data();
+    const Index* const cells = cells_.data();
     for (std::size_t i = 0; i < num_conflict_; ++i) {
-      const Index* cv = cell_ptr(conflict_[i]);
-      removed_vertices_.insert(removed_vertices_.end(), cv, cv + 5);
+      const Index* cv = cells + 10 * std::size_t(conflict_[i]);
+      for (int k = 0; k < 5; ++k) {
+        const Index u = cv[k];
+        if (vt[std::size_t(Index(u + 2))] - tb < nl) [[likely]] continue;  // infinity: slot 0
+        if (u == INFINITE_VERTEX4 || status_[u] != std::uint8_t(VertexStatus4::Live)) continue;
+        status_[u] = std::uint8_t(VertexStatus4::Hidden);
+        vertex_cell_[u] = NONE;
+        --num_live_;
+        ++num_hidden_;
+      }
     }
   }
-
-  glue_new_cells(star_conflicts(v));
 
   // The conflict cells are freed (their infinite ones were counted by find_conflicts()): only
   // writes, to lines the gluing may have pushed out of L1. Their search marks stay: a free cell
@@ -109,27 +125,6 @@ void Triangulation4::insert_vertex(Index v, Index hint_cell) {
   status_[v] = std::uint8_t(VertexStatus4::Live);
   ++num_live_;
 
-  if (options_.weighted) {
-    // Vertices of the conflict region that no new cell uses are now hidden (regular
-    // triangulations only: in the lifted picture the new point's lower-hull facets swallow them).
-    if (++vstamp_ == 0) {
-      std::fill(vertex_stamp_.begin(), vertex_stamp_.end(), 0);
-      vstamp_ = 1;
-    }
-    for (std::size_t i = 0; i < num_boundary_; ++i) {
-      const Index* p = cell_ptr(created_[i]);
-      for (int k = 0; k < 5; ++k)
-        if (p[k] != INFINITE_VERTEX4) vertex_stamp_[p[k]] = vstamp_;
-    }
-    for (const Index u : removed_vertices_) {
-      if (u == INFINITE_VERTEX4 || vertex_stamp_[u] == vstamp_) continue;
-      if (status_[u] != std::uint8_t(VertexStatus4::Live)) continue;
-      status_[u] = std::uint8_t(VertexStatus4::Hidden);
-      vertex_cell_[u] = NONE;
-      --num_live_;
-      ++num_hidden_;
-    }
-  }
   replaced_ = NONE;
 }
 

@@ -245,6 +245,8 @@ class Triangulation4 {
   Index walk_exact(const Point4& q, Index start) const;
   bool in_conflict(Index c, Index q) const;
   Index new_cell();
+  /// Reserves room for k cells in all (cells_), backed by huge pages where the system allows.
+  void reserve_cells(std::size_t k);
   /// Appends k cell slots at the end of the array (the free list aside): out[0..k).
   void append_cells(std::size_t k, Index* out);
   Index start_cell(Index hint) const;
@@ -281,14 +283,14 @@ class Triangulation4 {
   std::vector<Index> deferred_;  // facets towards cells found pending or outside when seen
   std::size_t num_conflict_ = 0, num_boundary_ = 0;  // used lengths of conflict_, boundary_
   std::size_t num_conflict_infinite_ = 0;           // conflict cells with the infinite vertex
-  std::vector<Index> removed_vertices_;
   /// One oriented ridge triangle of the cavity boundary (triangulation4_glue.cpp).
   struct GlueOp {
     Index slot;            // index in cells_ of the neighbour slot of a new cell's facet
     std::uint16_t key;     // matrix entry of this orientation
     std::uint16_t mirror;  // matrix entry of the opposite orientation (the neighbour's key)
   };
-  std::vector<Index> vertex_tag_;     // slot u + 2 per vertex u (0: infinity): gluing scratch
+  std::vector<Index> vertex_tag_;     // slot u + 2 per vertex u (0: infinity): local ids of the
+                                      // boundary vertices (gluing, weighted hiding)
   Index tag_base_ = 0;                // vertex_tag_ entries below it are stale
   std::vector<Index> glue_scratch_;   // local ids of the occurrences, facets (in lanes)
   std::vector<GlueOp> glue_ops_;      // triangles, then bucketed by smallest local id
@@ -296,8 +298,6 @@ class Triangulation4 {
   std::vector<Index> glue_count_;     // bucket bounds
   std::vector<Index> glue_matrix_;    // nl x nl matrix (nl = boundary vertices)
   std::vector<Index> glue_cube_;      // table of all oriented triangles: neighbour references
-  std::vector<std::uint32_t> vertex_stamp_;  // weighted: which vertices survive an insertion
-  std::uint32_t vstamp_ = 0;
 };
 
 }  // namespace tessera::delaunay
