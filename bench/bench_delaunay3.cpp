@@ -55,6 +55,7 @@ using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 struct ChildReport {
   double seconds = 0;       // wall time of the construction
   double user_seconds = 0;  // user CPU time of the construction
+  double cpu_seconds = 0;   // user + system CPU time (page faults are system time)
   double cells = 0;         // finite cells
   double hidden = 0;        // hidden points (regular)
   double delta_bytes = 0;   // peak RSS - RSS before the construction
@@ -70,6 +71,12 @@ double user_time() {
   struct rusage ru;
   getrusage(RUSAGE_SELF, &ru);
   return double(ru.ru_utime.tv_sec) + 1e-6 * double(ru.ru_utime.tv_usec);
+}
+
+double system_time() {
+  struct rusage ru;
+  getrusage(RUSAGE_SELF, &ru);
+  return double(ru.ru_stime.tv_sec) + 1e-6 * double(ru.ru_stime.tv_usec);
 }
 
 /// Runs `job` in a fork()ed child (so that its peak RSS is its own); returns its report.
@@ -107,11 +114,12 @@ ChildReport measure(const std::function<void()>& build, const std::function<void
   malloc_trim(0);
   const double base = double(current_rss_bytes());
   const Timer timer;
-  const double u0 = user_time();
+  const double u0 = user_time(), s0 = system_time();
   build();
   ChildReport r;
   r.seconds = timer.seconds();
   r.user_seconds = user_time() - u0;
+  r.cpu_seconds = r.user_seconds + (system_time() - s0);
   r.delta_bytes = double(peak_rss_bytes()) - base;
   after(r);
   return r;
@@ -190,11 +198,12 @@ struct CaseResult {
 };
 
 ChildReport median_of(const std::vector<Sample>& s) {
-  std::vector<double> a, b, c, d, e, f;
+  std::vector<double> a, b, c, d, e, f, g;
   for (const auto& x : s) {
     if (!x.ok) continue;
     a.push_back(x.r.seconds);
     b.push_back(x.r.user_seconds);
+    g.push_back(x.r.cpu_seconds);
     c.push_back(x.r.cells);
     d.push_back(x.r.hidden);
     e.push_back(x.r.delta_bytes);
@@ -203,6 +212,7 @@ ChildReport median_of(const std::vector<Sample>& s) {
   ChildReport r;
   r.seconds = median(a);
   r.user_seconds = median(b);
+  r.cpu_seconds = median(g);
   r.cells = median(c);
   r.hidden = median(d);
   r.delta_bytes = median(e);
@@ -276,8 +286,9 @@ int bench_delaunay3(int argc, char** argv) {
   std::vector<CaseResult> results;
   std::printf("delaunay3: medians of %d runs; construction incl. spatial sort; memory = peak RSS "
               "- RSS before construction, in a forked child per run\n", runs);
-  std::printf("%-11s %9s | %8s %8s %9s | %8s %8s %9s | %6s %6s %6s\n", "case", "n", "ours s",
-              "user s", "MiB", "cgal s", "user s", "MiB", "t/cg", "u/cg", "m/cg");
+  std::printf("%-11s %9s | %8s %8s %8s %9s | %8s %8s %8s %9s | %6s %6s %6s %6s\n", "case", "n",
+              "ours s", "user s", "cpu s", "MiB", "cgal s", "user s", "cpu s", "MiB", "t/cg", "u/cg",
+              "c/cg", "m/cg");
   for (Case& c : cases) {
     if (c.name == "uniform10m") c.pts = random_points3(10000000, Distribution::uniform, 4);
     CaseResult res;
@@ -294,16 +305,17 @@ int bench_delaunay3(int argc, char** argv) {
     if (c.with_cgal) res.cgal = median_of(sc);
     const double mib = 1024.0 * 1024.0;
     if (res.have_cgal)
-      std::printf("%-11s %9zu | %8.3f %8.3f %9.1f | %8.3f %8.3f %9.1f | %6.3f %6.3f %6.3f\n",
+      std::printf("%-11s %9zu | %8.3f %8.3f %8.3f %9.1f | %8.3f %8.3f %8.3f %9.1f | %6.3f %6.3f %6.3f %6.3f\n",
                   res.name.c_str(), res.n, res.ours.seconds, res.ours.user_seconds,
-                  res.ours.delta_bytes / mib, res.cgal.seconds, res.cgal.user_seconds,
-                  res.cgal.delta_bytes / mib, res.ours.seconds / res.cgal.seconds,
-                  res.ours.user_seconds / res.cgal.user_seconds,
+                  res.ours.cpu_seconds, res.ours.delta_bytes / mib, res.cgal.seconds,
+                  res.cgal.user_seconds, res.cgal.cpu_seconds, res.cgal.delta_bytes / mib,
+                  res.ours.seconds / res.cgal.seconds, res.ours.user_seconds / res.cgal.user_seconds,
+                  res.ours.cpu_seconds / res.cgal.cpu_seconds,
                   res.ours.delta_bytes / res.cgal.delta_bytes);
     else
-      std::printf("%-11s %9zu | %8.3f %8.3f %9.1f | %8s %8s %9s |\n", res.name.c_str(), res.n,
-                  res.ours.seconds, res.ours.user_seconds, res.ours.delta_bytes / mib, "-", "-",
-                  "-");
+      std::printf("%-11s %9zu | %8.3f %8.3f %8.3f %9.1f | %8s %8s %8s %9s |\n", res.name.c_str(),
+                  res.n, res.ours.seconds, res.ours.user_seconds, res.ours.cpu_seconds,
+                  res.ours.delta_bytes / mib, "-", "-", "-", "-");
     if (res.have_cgal && res.ours.cells != res.cgal.cells)
       std::printf("  note: finite cells differ: ours %.0f, CGAL %.0f\n", res.ours.cells,
                   res.cgal.cells);
@@ -323,6 +335,7 @@ int bench_delaunay3(int argc, char** argv) {
       c["n"] = r.n;
       auto side = [](const ChildReport& x) {
         return nlohmann::json{{"seconds", x.seconds},        {"user_seconds", x.user_seconds},
+                              {"cpu_seconds", x.cpu_seconds},
                               {"peak_bytes", x.delta_bytes}, {"finite_cells", x.cells},
                               {"hidden_points", x.hidden}};
       };
@@ -332,6 +345,7 @@ int bench_delaunay3(int argc, char** argv) {
         c["cgal"] = side(r.cgal);
         c["ratio_seconds"] = r.ours.seconds / r.cgal.seconds;
         c["ratio_user_seconds"] = r.ours.user_seconds / r.cgal.user_seconds;
+        c["ratio_cpu_seconds"] = r.ours.cpu_seconds / r.cgal.cpu_seconds;
         c["ratio_memory"] = r.ours.delta_bytes / r.cgal.delta_bytes;
       }
       j["cases"][r.name] = c;
