@@ -67,16 +67,15 @@ struct Sample {
   ChildReport r;
 };
 
-double user_time() {
+/// User and system CPU time of this process, from one getrusage() call.
+struct CpuTimes {
+  double user = 0, system = 0;
+};
+CpuTimes cpu_times() {
   struct rusage ru;
   getrusage(RUSAGE_SELF, &ru);
-  return double(ru.ru_utime.tv_sec) + 1e-6 * double(ru.ru_utime.tv_usec);
-}
-
-double system_time() {
-  struct rusage ru;
-  getrusage(RUSAGE_SELF, &ru);
-  return double(ru.ru_stime.tv_sec) + 1e-6 * double(ru.ru_stime.tv_usec);
+  auto sec = [](const timeval& t) { return double(t.tv_sec) + 1e-6 * double(t.tv_usec); };
+  return {sec(ru.ru_utime), sec(ru.ru_stime)};
 }
 
 /// Runs `job` in a fork()ed child (so that its peak RSS is its own); returns its report.
@@ -114,12 +113,13 @@ ChildReport measure(const std::function<void()>& build, const std::function<void
   malloc_trim(0);
   const double base = double(current_rss_bytes());
   const Timer timer;
-  const double u0 = user_time(), s0 = system_time();
+  const CpuTimes t0 = cpu_times();
   build();
   ChildReport r;
   r.seconds = timer.seconds();
-  r.user_seconds = user_time() - u0;
-  r.cpu_seconds = r.user_seconds + (system_time() - s0);
+  const CpuTimes t1 = cpu_times();
+  r.user_seconds = t1.user - t0.user;
+  r.cpu_seconds = r.user_seconds + (t1.system - t0.system);
   r.delta_bytes = double(peak_rss_bytes()) - base;
   after(r);
   return r;
