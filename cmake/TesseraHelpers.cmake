@@ -33,7 +33,14 @@ endfunction()
 # executable, labelled; doctest prints its own per-case summary).
 function(tessera_add_test name)
   cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
-  add_executable(${name} ${ARG_SOURCES} ${PROJECT_SOURCE_DIR}/tests/doctest_main.cpp)
+  # doctest's main is compiled once per build (tessera_doctest_main), not once per test: it is
+  # the heaviest translation unit of most tests (about 5 s each, 60 tests).
+  if(NOT TARGET tessera_doctest_main)
+    add_library(tessera_doctest_main OBJECT ${PROJECT_SOURCE_DIR}/tests/doctest_main.cpp)
+    target_link_libraries(tessera_doctest_main PRIVATE doctest::doctest)
+    tessera_compile_settings(tessera_doctest_main)
+  endif()
+  add_executable(${name} ${ARG_SOURCES} $<TARGET_OBJECTS:tessera_doctest_main>)
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} doctest::doctest)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_compile_definitions(${name} PRIVATE
