@@ -10,4 +10,9 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$"
   set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/triangulation4_avx2.cpp
     PROPERTIES COMPILE_OPTIONS "-mavx2;-mno-fma")
   target_compile_definitions(tessera_delaunay PRIVATE TESSERA_T4_AVX2)
+  # And an AVX-512 (F + DQ) build of the determinants (four cells per operation), of the gluing
+  # arithmetic and of the floating-point walk's orientations (five facets per operation).
+  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/triangulation4_avx512.cpp
+    PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx512dq;-mno-fma")
+  target_compile_definitions(tessera_delaunay PRIVATE TESSERA_T4_AVX512)
 endif()

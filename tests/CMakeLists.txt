@@ -26,6 +26,13 @@ foreach(t delaunay_triangulation3 delaunay_triangulation3_regular delaunay_trian
   set_tests_properties(${t}_sse2 PROPERTIES ENVIRONMENT TESSERA_DISABLE_AVX2=1
                        LABELS "unit;delaunay" TIMEOUT 600)
 endforeach()
+# Triangulation4's determinants also have an AVX-512 copy, picked before the AVX2 one: the AVX2
+# copy runs the same tests with TESSERA_DISABLE_AVX512 set.
+foreach(t delaunay_triangulation4 delaunay_triangulation4_lanes)
+  add_test(NAME ${t}_avx2 COMMAND ${t})
+  set_tests_properties(${t}_avx2 PROPERTIES ENVIRONMENT TESSERA_DISABLE_AVX512=1
+                       LABELS "unit;delaunay" TIMEOUT 600)
+endforeach()
 tessera_add_layer_tests(io "tessera_io;tessera_oracles" "unit;io")
 
 # Differential tests against CGAL (the reference, never linked into the library).

@@ -39,29 +39,14 @@ struct V4 {
     _mm_storel_pd(out, _mm256_castpd256_pd128(a.v));
     _mm_storel_pd(out + 1, _mm256_extractf128_pd(a.v, 1));
   }
-  friend V4 operator+(V4 a, V4 b) { return {_mm256_add_pd(a.v, b.v)}; }
-  friend V4 operator-(V4 a, V4 b) { return {_mm256_sub_pd(a.v, b.v)}; }
-  friend V4 operator*(V4 a, V4 b) { return {_mm256_mul_pd(a.v, b.v)}; }
+  TESSERA_T4_LANE_ARITHMETIC(V4)
 };
 
 using U8 = Index __attribute__((vector_size(32)));  // 8 lanes of the gluing arithmetic
 
 }  // namespace
 
-void glue_ridges4_avx2(const Index* lid, const Index* fac, const Index* ids, std::size_t n,
-                       std::size_t stride, Index* entry, Index* ref, Index* slot) {
-  lanes::glue_ridges<U8>(lid, fac, ids, n, stride, entry, ref, slot);
-}
-
-void sphere4_dets_avx2(const Index* cells, const double* pts, const Index* ns, std::size_t k,
-                       const double* q, double* det) {
-  lanes::dets<V4, false>(cells, pts, nullptr, ns, k, q, 0.0, det);
-}
-
-void power4_dets_avx2(const Index* cells, const double* pts, const double* wts, const Index* ns,
-                      std::size_t k, const double* q, double wq, double* det) {
-  lanes::dets<V4, true>(cells, pts, wts, ns, k, q, wq, det);
-}
+TESSERA_T4_LANE_EVALUATORS(avx2, V4, U8)
 
 }  // namespace tessera::delaunay::detail
 

@@ -14,8 +14,9 @@
 /// entry next to its own. Everything here is branch-free lane arithmetic (sorting network by
 /// min/max on the ids tagged with their position, comparisons as masks, binomials by products:
 /// C(x, 3) = C(x, 2) (x - 2) / 3, an exact division done by the inverse of 3 modulo 2^32), so
-/// one template serves SSE2 (4 cells per operation, triangulation4_lanes.cpp) and AVX2 (8,
-/// triangulation4_avx2.cpp, picked at run time like the determinants of triangulation4_lanes.h).
+/// one template serves SSE2 (4 cells per operation, triangulation4_lanes.cpp), AVX2 (8,
+/// triangulation4_avx2.cpp) and AVX-512 (16, triangulation4_avx512.cpp), picked at run time like
+/// the determinants of triangulation4_lanes.h.
 /// Both compute the same integers: the gluing does not depend on the path.
 
 #include <cstddef>
@@ -30,7 +31,7 @@ inline constexpr int kOthers[5][4] = {
     {1, 2, 3, 4}, {0, 2, 3, 4}, {0, 1, 3, 4}, {0, 1, 2, 4}, {0, 1, 2, 3}};
 
 /// Number of cells one call handles per step: the arrays are padded to a multiple of it.
-inline constexpr std::size_t kGlueLanes = 8;
+inline constexpr std::size_t kGlueLanes = 16;
 
 /// Stride of the per-cell arrays of nb new cells: nb rounded up to kGlueLanes.
 inline constexpr std::size_t glue_stride(std::size_t nb) {
@@ -45,12 +46,16 @@ inline constexpr std::size_t glue_stride(std::size_t nb) {
 using GlueRidges4 = void (*)(const Index* lid, const Index* fac, const Index* ids, std::size_t n,
                              std::size_t stride, Index* entry, Index* ref, Index* slot);
 
-/// The evaluators per instruction set (the AVX2 one exists only on x86-64 builds).
+/// The evaluators per instruction set (the wide ones exist only on x86-64 builds).
 void glue_ridges4_sse2(const Index* lid, const Index* fac, const Index* ids, std::size_t n,
                        std::size_t stride, Index* entry, Index* ref, Index* slot);
 #if defined(TESSERA_T4_AVX2)
 void glue_ridges4_avx2(const Index* lid, const Index* fac, const Index* ids, std::size_t n,
                        std::size_t stride, Index* entry, Index* ref, Index* slot);
+#endif
+#if defined(TESSERA_T4_AVX512)
+void glue_ridges4_avx512(const Index* lid, const Index* fac, const Index* ids, std::size_t n,
+                         std::size_t stride, Index* entry, Index* ref, Index* slot);
 #endif
 
 /// The evaluator for this CPU (same choice and TESSERA_DISABLE_AVX2 switch as

@@ -51,7 +51,8 @@ void glue_ridges4_sse2(const Index* lid, const Index* fac, const Index* ids, std
 
 namespace {
 
-/// 0 sse2, 1 avx2: the widest this build and CPU have, unless TESSERA_DISABLE_AVX2 is set.
+/// 0 sse2, 1 avx2, 2 avx-512 (F + DQ): the widest this build and CPU have, at most 1 when
+/// TESSERA_DISABLE_AVX512 is set, 0 when TESSERA_DISABLE_AVX2 is.
 int simd_level() {
   int level = 0;
 #if defined(__x86_64__) || defined(__i386__)
@@ -59,7 +60,12 @@ int simd_level() {
 #if defined(TESSERA_T4_AVX2)
   if (__builtin_cpu_supports("avx2")) level = 1;
 #endif
+#if defined(TESSERA_T4_AVX512)
+  if (level == 1 && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq"))
+    level = 2;
 #endif
+#endif
+  if (level > 1 && std::getenv("TESSERA_DISABLE_AVX512") != nullptr) level = 1;
   if (std::getenv("TESSERA_DISABLE_AVX2") != nullptr) level = 0;  // as Triangulation3's search
   return level;
 }
@@ -71,6 +77,9 @@ SphereDets4 pick_sphere_dets4() {
 #if defined(TESSERA_T4_AVX2)
     case 1: return sphere4_dets_avx2;
 #endif
+#if defined(TESSERA_T4_AVX512)
+    case 2: return sphere4_dets_avx512;
+#endif
     default: return sphere4_dets_sse2;
   }
 }
@@ -80,14 +89,27 @@ PowerDets4 pick_power_dets4() {
 #if defined(TESSERA_T4_AVX2)
     case 1: return power4_dets_avx2;
 #endif
+#if defined(TESSERA_T4_AVX512)
+    case 2: return power4_dets_avx512;
+#endif
     default: return power4_dets_sse2;
   }
+}
+
+WalkOrients4 pick_walk_orients4() {
+#if defined(TESSERA_T4_AVX512)
+  if (simd_level() == 2) return walk_orients4_avx512;
+#endif
+  return nullptr;
 }
 
 GlueRidges4 pick_glue_ridges4() {
   switch (simd_level()) {
 #if defined(TESSERA_T4_AVX2)
     case 1: return glue_ridges4_avx2;
+#endif
+#if defined(TESSERA_T4_AVX512)
+    case 2: return glue_ridges4_avx512;
 #endif
     default: return glue_ridges4_sse2;
   }

@@ -15,8 +15,8 @@
 /// -ffp-contract=off), and the kernel's bound applies unchanged. (IEEE addition and
 /// multiplication are commutative, so the operand order inside one operation is free.)
 ///
-/// The wide evaluator is compiled in its own file with its own -m flags (triangulation4_avx2.cpp)
-/// and picked at run time
+/// The wide evaluators are compiled in their own files with their own -m flags
+/// (triangulation4_avx2.cpp, triangulation4_avx512.cpp) and picked at run time
 /// (triangulation4_lanes.cpp); this header's templates only ever see vector types local to
 /// that file (internal linkage), so no code built for a wider set can be linked into the
 /// SSE2 path.
@@ -51,9 +51,28 @@ void sphere4_dets_avx2(const Index* cells, const double* pts, const Index* ns, s
 void power4_dets_avx2(const Index* cells, const double* pts, const double* wts, const Index* ns,
                       std::size_t k, const double* q, double wq, double* det);
 #endif
+#if defined(TESSERA_T4_AVX512)
+void sphere4_dets_avx512(const Index* cells, const double* pts, const Index* ns, std::size_t k,
+                         const double* q, double* det);
+void power4_dets_avx512(const Index* cells, const double* pts, const double* wts,
+                        const Index* ns, std::size_t k, const double* q, double wq, double* det);
+#endif
 
-/// The evaluators for this CPU: AVX2 (2 cells per operation), else SSE2 (1). The environment
-/// variable TESSERA_DISABLE_AVX2 (set to anything) forces the baseline (to compare the paths).
+/// For the floating-point walk (triangulation4_locate.cpp): bit f (f = 0..4) set when the walk's
+/// orient4d_inexact of the points p[0..4] (four doubles each) with q in place of p[f] is
+/// negative, computed bit for bit as that function does (the same operations, one facet per
+/// lane), so the walk takes the same steps.
+using WalkOrients4 = unsigned (*)(const double* const* p, const double* q);
+#if defined(TESSERA_T4_AVX512)
+unsigned walk_orients4_avx512(const double* const* p, const double* q);
+#endif
+/// The AVX-512 walk orientations when this build and CPU have them (as pick_sphere_dets4()),
+/// else nullptr: the walk then evaluates one facet at a time.
+WalkOrients4 pick_walk_orients4();
+
+/// The evaluators for this CPU: AVX-512 (4 cells per operation), else AVX2 (2), else SSE2 (1).
+/// The environment variable TESSERA_DISABLE_AVX2 (set to anything) forces the baseline,
+/// TESSERA_DISABLE_AVX512 at most AVX2 (to compare the paths).
 SphereDets4 pick_sphere_dets4();
 PowerDets4 pick_power_dets4();
 
@@ -165,3 +184,28 @@ inline void dets(const Index* cells, const double* pts, const double* wts, const
 }  // namespace
 }  // namespace lanes
 }  // namespace tessera::delaunay::detail
+
+/// The lane-wise + - * of a vector struct V (one member v of a GCC/Clang vector type): IEEE
+/// operations, never contracted (these files are built with -mno-fma -ffp-contract=off).
+#define TESSERA_T4_LANE_ARITHMETIC(V)                       \
+  friend V operator+(V a, V b) { return {a.v + b.v}; }      \
+  friend V operator-(V a, V b) { return {a.v - b.v}; }      \
+  friend V operator*(V a, V b) { return {a.v * b.v}; }
+
+/// The evaluators of one wide instruction set (triangulation4_avx2.cpp, triangulation4_avx512.cpp),
+/// from its file's determinant vector V and gluing vector U (triangulation4_glue_lanes.h).
+#define TESSERA_T4_LANE_EVALUATORS(SUFFIX, V, U)                                                 \
+  void glue_ridges4_##SUFFIX(const Index* lid, const Index* fac, const Index* ids,             \
+                             std::size_t n, std::size_t stride, Index* entry, Index* ref,      \
+                             Index* slot) {                                                    \
+    lanes::glue_ridges<U>(lid, fac, ids, n, stride, entry, ref, slot);                         \
+  }                                                                                            \
+  void sphere4_dets_##SUFFIX(const Index* cells, const double* pts, const Index* ns,           \
+                             std::size_t k, const double* q, double* det) {                    \
+    lanes::dets<V, false>(cells, pts, nullptr, ns, k, q, 0.0, det);                            \
+  }                                                                                            \
+  void power4_dets_##SUFFIX(const Index* cells, const double* pts, const double* wts,          \
+                            const Index* ns, std::size_t k, const double* q, double wq,        \
+                            double* det) {                                                     \
+    lanes::dets<V, true>(cells, pts, wts, ns, k, q, wq, det);                                  \
+  }

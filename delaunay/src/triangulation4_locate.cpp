@@ -12,6 +12,7 @@
 #include "tessera/common/error.h"
 #include "tessera/delaunay/triangulation4.h"
 #include "tessera/kernel/predicates.h"
+#include "triangulation4_lanes.h"
 
 namespace tessera::delaunay {
 
@@ -72,8 +73,9 @@ Index Triangulation4::start_cell(Index hint) const {
 }
 
 template <class Orient>
-Index Triangulation4::visibility_walk(const Point4& q, Index c, std::size_t limit,
-                                      Orient sign) const {
+Index Triangulation4::visibility_walk(
+    const Point4& q, Index c, std::size_t limit, Orient sign,
+    unsigned (*negatives)(const double* const*, const double*)) const {
   Index from = NONE;
   for (std::size_t step = 0; step < limit; ++step) {
     const Index* cv = cell_ptr(c);
@@ -87,6 +89,20 @@ Index Triangulation4::visibility_walk(const Point4& q, Index c, std::size_t limi
       continue;
     }
     const int start = int(next_random(rng_) % 5);
+    if (negatives != nullptr) {
+      // The same choice without a branch per facet: the first facet from `start` on (cyclic
+      // order) that q sees, except the one towards the cell we came from.
+      const double* pc[5] = {p[0]->c.data(), p[1]->c.data(), p[2]->c.data(), p[3]->c.data(),
+                             p[4]->c.data()};
+      unsigned m = negatives(pc, q.c.data());
+      for (int f = 0; f < 5; ++f) m &= ~(unsigned(facet_cell4(cv[5 + f]) == from) << f);
+      if (m == 0) return c;
+      const unsigned rot = ((m >> start) | (m << (5 - start))) & 31u;
+      const int f = (start + __builtin_ctz(rot)) % 5;
+      from = c;
+      c = facet_cell4(cv[5 + f]);
+      continue;
+    }
     bool moved = false;
     for (int i = 0; i < 5; ++i) {
       const int f = (start + i) % 5;
@@ -111,18 +127,23 @@ Index Triangulation4::visibility_walk(const Point4& q, Index c, std::size_t limi
 Index Triangulation4::walk_inexact(const Point4& q, Index c) const {
   // Bounded: rounding may make a floating-point walk cycle; the exact walk finishes the job.
   const std::size_t limit = 64 + 4 * std::size_t(std::sqrt(double(num_cells_ + 1)));
-  return visibility_walk(q, c, limit, [](const Point4* const* p) {
-    const double o = orient4d_inexact(*p[0], *p[1], *p[2], *p[3], *p[4]);
-    return int(o > 0) - int(o < 0);
-  });
+  static const detail::WalkOrients4 negatives = detail::pick_walk_orients4();
+  return visibility_walk(
+      q, c, limit,
+      [](const Point4* const* p) {
+        const double o = orient4d_inexact(*p[0], *p[1], *p[2], *p[3], *p[4]);
+        return int(o > 0) - int(o < 0);
+      },
+      negatives);
 }
 
 Index Triangulation4::walk_exact(const Point4& q, Index c) const {
   // Exact orient4d: the walk cannot loop in a Delaunay or regular triangulation (Edelsbrunner's
   // acyclicity theorem), whatever visible facet is chosen, so it needs no bound.
-  return visibility_walk(q, c, SIZE_MAX, [](const Point4* const* p) {
-    return int(orient4d(*p[0], *p[1], *p[2], *p[3], *p[4]));
-  });
+  return visibility_walk(
+      q, c, SIZE_MAX,
+      [](const Point4* const* p) { return int(orient4d(*p[0], *p[1], *p[2], *p[3], *p[4])); },
+      nullptr);
 }
 
 Index Triangulation4::locate(const Point4& p, Index hint_cell) const {

@@ -238,9 +238,12 @@ class Triangulation4 {
   void glue_by_buckets(Index nl);
   void glue_by_walks();
   /// The visibility walk of walk_inexact / walk_exact from `start` towards q: `sign(p)` is the
-  /// orientation of the five points p[0..4] (-1, 0, 1); at most `limit` steps.
+  /// orientation of the five points p[0..4] (-1, 0, 1); at most `limit` steps. `negatives`, when
+  /// not null, gives at once the facets of a finite cell that `sign` would find negative (bit f:
+  /// the points p[0..4] with q in place of p[f]; triangulation4_lanes.h).
   template <class Orient>
-  Index visibility_walk(const Point4& q, Index start, std::size_t limit, Orient sign) const;
+  Index visibility_walk(const Point4& q, Index start, std::size_t limit, Orient sign,
+                        unsigned (*negatives)(const double* const*, const double*)) const;
   Index walk_inexact(const Point4& q, Index start) const;
   Index walk_exact(const Point4& q, Index start) const;
   bool in_conflict(Index c, Index q) const;
