@@ -1,9 +1,14 @@
 // SPDX-License-Identifier: MIT
 #include "tessera/delaunay/spatial_sort.h"
 
+#include "huge_pages.h"
+#include "tessera/delaunay/huge_page_allocator.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <memory>
+#include <type_traits>
 #include <utility>
 
 namespace tessera::delaunay {
@@ -198,6 +203,25 @@ struct Pair {
   bool operator<(const Pair& o) const { return k != o.k ? k < o.k : i < o.i; }
 };
 
+/// Frees a scratch() array.
+template <class T>
+struct ScratchDeleter {
+  std::size_t n;
+  void operator()(T* p) const { detail::HugePageAllocator<T>().deallocate(p, n); }
+};
+
+/// An uninitialized scratch array of n elements of a trivial type (every element is written
+/// before it is read: no zeroing pass), 2 MiB-aligned and on huge pages (huge_pages.h): freed
+/// before the triangulation's peak, so the partly used last huge page costs no peak memory, and
+/// it saves a page fault per 4 KiB.
+template <class T>
+std::unique_ptr<T[], ScratchDeleter<T>> scratch(std::size_t n) {
+  static_assert(std::is_trivial_v<T>);
+  T* a = detail::HugePageAllocator<T>().allocate(n);
+  detail::advise_huge_pages_bytes(a, 0, n * sizeof(T), detail::kHugePageBytes);
+  return {a, ScratchDeleter<T>{n}};
+}
+
 /// Stable LSD radix sort of [a, a + m) on the low `key_bits` bits of the keys (11-bit digits),
 /// through tmp (same size); equal keys keep their (input) order.
 template <class E>
@@ -229,9 +253,8 @@ void radix_sort(E* a, E* tmp, std::size_t m, int key_bits) {
 /// once a round would have at most min_round points. Points are grouped by round (first round
 /// first) with a counting sort in input order, then each round is sorted by key.
 template <class E>
-std::vector<Index> order_rounds(const std::vector<std::uint64_t>& keys, int key_bits,
+std::vector<Index> order_rounds(const std::uint64_t* keys, std::size_t n, int key_bits,
                                 const SpatialSortOptions& options) {
-  const std::size_t n = keys.size();
   // Number of rounds, as the prefix scheme would make them.
   int rounds = 1;
   double ratio = 0;
@@ -265,23 +288,30 @@ std::vector<Index> order_rounds(const std::vector<std::uint64_t>& keys, int key_
     start[1] = n;
   }
   for (int k = 0; k < rounds; ++k) start[std::size_t(k) + 1] += start[std::size_t(k)];
-  std::vector<E> items(n), tmp;
+  const auto items = scratch<E>(n);
   {
     std::vector<std::size_t> fill(start.begin(), start.end() - 1);
     for (std::size_t i = 0; i < n; ++i)
       items[fill[rounds > 1 ? round_of[i] : 0]++] = E::make(keys[i], Index(i));
   }
+  // The radix sort's buffer, allocated once for the largest round (no regrowth onto fresh pages).
+  std::size_t largest = 0;
+  for (int k = 0; k < rounds; ++k)
+    largest = std::max(largest, start[std::size_t(k) + 1] - start[std::size_t(k)]);
+  const auto tmp = scratch<E>(largest >= 4096 ? largest : 0);
   for (int k = 0; k < rounds; ++k) {
-    E* a = items.data() + start[std::size_t(k)];
+    E* a = items.get() + start[std::size_t(k)];
     const std::size_t m = start[std::size_t(k) + 1] - start[std::size_t(k)];
     if (m < 4096) {
       std::sort(a, a + m);  // (key, index): the stable order
     } else {
-      tmp.resize(m);
-      radix_sort(a, tmp.data(), m, key_bits);
+      radix_sort(a, tmp.get(), m, key_bits);
     }
   }
-  std::vector<Index> order(n);
+  std::vector<Index> order;  // filled in full: huge pages waste nothing (the batch keeps it)
+  order.reserve(n);
+  detail::advise_huge_pages(order, 0, n, detail::kHugePageBytes);
+  order.resize(n);
   for (std::size_t i = 0; i < n; ++i) order[i] = items[i].index();
   return order;
 }
@@ -294,11 +324,11 @@ std::vector<Index> spatial_sort(const double* coords, std::size_t n,
   if (n < 2) return std::vector<Index>(n, Index(0));
   const Grid<D> g = make_grid<D>(coords, n);
   // Keys in input order (sequential reads of the coordinates).
-  std::vector<std::uint64_t> keys(n);
-  keys_dispatch<D>(g, coords, n, keys.data(), std::make_integer_sequence<int, 63 / D - 3>{});
+  const auto keys = scratch<std::uint64_t>(n);
+  keys_dispatch<D>(g, coords, n, keys.get(), std::make_integer_sequence<int, 63 / D - 3>{});
   const int key_bits = D * g.bits;
-  return key_bits <= 32 ? order_rounds<Packed>(keys, key_bits, options)
-                        : order_rounds<Pair>(keys, key_bits, options);
+  return key_bits <= 32 ? order_rounds<Packed>(keys.get(), n, key_bits, options)
+                        : order_rounds<Pair>(keys.get(), n, key_bits, options);
 }
 
 template std::uint64_t hilbert_key<2>(const std::uint32_t (&)[2], int);

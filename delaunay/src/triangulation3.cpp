@@ -224,26 +224,38 @@ void check_finite(const Point3& p, double w, std::size_t i) {
 
 std::vector<Index> Triangulation3::insert(std::span<const Point3> points) {
   for (std::size_t i = 0; i < points.size(); ++i) check_finite(points[i], 0.0, i);
-  return insert_batch_(points, nullptr);
+  return insert_batch_(points, {});
 }
 
 std::vector<Index> Triangulation3::insert(std::span<const WeightedPoint3> points) {
   if (!is_regular())
     throw InvalidInput("Triangulation3::insert: weighted points given to a Delaunay triangulation");
-  std::vector<Point3> pts(points.size());
-  std::vector<double> ws(points.size());
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    check_finite(points[i].p, points[i].w, i);
-    pts[i] = points[i].p;
-    ws[i] = points[i].w;
-  }
-  return insert_batch_(pts, ws.data());
+  for (std::size_t i = 0; i < points.size(); ++i) check_finite(points[i].p, points[i].w, i);
+  return insert_batch_({}, points);
 }
 
 std::vector<Index> Triangulation3::insert_batch_(std::span<const Point3> points,
-                                                 const double* weights) {
-  const std::vector<Index> order = spatial_sort(points);
+                                                 std::span<const WeightedPoint3> weighted) {
+  const std::size_t n = weighted.empty() ? points.size() : weighted.size();
+  auto input = [&](std::size_t i) -> const Point3& {
+    return weighted.empty() ? points[i] : weighted[i].p;
+  };
   const Index base = Index(points_.size());
+  const std::size_t nb0 = points_.size(), nv = nb0 + n;
+  points_.reserve(nv);
+  // Huge pages (advise_huge_pages) for the vertex arrays read at random by the search and the
+  // star, before their first touch (the fills below touch the new slots nb0..nv - 1 exactly).
+  detail::advise_huge_pages(points_, nb0, nv, detail::kHugePageBytes);
+  std::vector<Index> order;
+  if (weighted.empty()) {
+    order = spatial_sort(points);
+  } else {
+    // The sort reads packed coordinates: the new slots of points_ hold them in input order
+    // meanwhile (no copy of the input: 32 bytes per point less at the peak, fewer fresh pages).
+    points_.resize(nv);
+    for (std::size_t i = 0; i < n; ++i) points_[nb0 + i] = weighted[i].p;
+    order = spatial_sort(std::span<const Point3>(points_).subspan(nb0));
+  }
 
   std::array<std::size_t, 4> simplex{};
   bool build_now = false;
@@ -253,16 +265,16 @@ std::vector<Index> Triangulation3::insert_batch_(std::span<const Point3> points,
     std::vector<Index> cand = pending_;
     for (std::size_t r = 0; r < order.size(); ++r) cand.push_back(base + Index(r));
     auto pt = [&](Index v) -> const Point3& {
-      return v < base ? points_[v] : points[order[v - base]];
+      return v < base ? points_[v] : input(order[v - base]);
     };
-    if (!find_simplex(cand, pt, simplex))
+    if (!find_simplex(cand, pt, simplex)) {
+      points_.resize(nb0);
       throw InvalidInput("Triangulation3::insert: all points lie in one plane (fewer than 4 "
                          "affinely independent points)");
+    }
     build_now = true;
     for (std::size_t& x : simplex) x = cand[x];  // now vertex ids
   }
-  const std::size_t nv = points_.size() + points.size();
-  points_.reserve(nv);
   vertex_cell_.reserve(nv);
   vertex_state_.reserve(nv);
   vertex_tag_.reserve(nv + 2);
@@ -280,24 +292,21 @@ std::vector<Index> Triangulation3::insert_batch_(std::span<const Point3> points,
   // Vertex ids follow the insertion order, so that consecutive insertions touch neighbouring
   // memory (points_, vertex_cell_): input point order[r] becomes vertex base + r.
   // (add_vertex_ in bulk: one resize per array instead of a push_back per array and point)
-  const std::size_t nb0 = points_.size(), nadd = order.size();
-  // Huge pages (advise_huge_pages) for the vertex arrays read at random by the search and the
-  // star, before their fill below (which touches the new slots nb0..nv - 1 exactly).
-  detail::advise_huge_pages(points_, nb0, nv);
-  detail::advise_huge_pages(weights_, nb0, nv);
-  detail::advise_huge_pages(vertex_cell_, nb0, nv);
-  detail::advise_huge_pages(hidden_next_, nb0, nv);
-  detail::advise_huge_pages(vertex_tag_, nb0 + 2, nv + 2);
+  const std::size_t nadd = n;
+  detail::advise_huge_pages(weights_, nb0, nv, detail::kHugePageBytes);
+  detail::advise_huge_pages(vertex_cell_, nb0, nv, detail::kHugePageBytes);
+  detail::advise_huge_pages(hidden_next_, nb0, nv, detail::kHugePageBytes);
+  detail::advise_huge_pages(vertex_tag_, nb0 + 2, nv + 2, detail::kHugePageBytes);
   points_.resize(nb0 + nadd);
   vertex_cell_.resize(nb0 + nadd, NONE);
   vertex_state_.resize(nb0 + nadd, VertexState::pending);
   vertex_tag_.resize(nb0 + nadd + 2, NONE);
-  for (std::size_t r = 0; r < nadd; ++r) points_[nb0 + r] = points[order[r]];
+  for (std::size_t r = 0; r < nadd; ++r) points_[nb0 + r] = input(order[r]);
   if (is_regular()) {
     weights_.resize(nb0 + nadd);
     hidden_next_.resize(nb0 + nadd, NONE);
     for (std::size_t r = 0; r < nadd; ++r)
-      weights_[nb0 + r] = weights != nullptr ? weights[order[r]] : 0.0;
+      weights_[nb0 + r] = weighted.empty() ? 0.0 : weighted[order[r]].w;
   }
   // Huge pages for the cell arrays, which the insertions read at random (advise_huge_pages; the
   // vertex arrays were advised before their fill above). They are filled in order from the
@@ -306,12 +315,17 @@ std::vector<Index> Triangulation3::insert_batch_(std::span<const Point3> points,
   // weights in [0,1e-4), 6.7 uniform), so that the last, partly used huge page is rarely one of
   // them; points on a sphere (3 per point) or heavily hidden weighted points make fewer, and
   // then up to 2 MiB per array is resident unused.
-  {
-    const std::size_t c0 = cell_mark_.size(), c1 = c0 + std::size_t(5.5 * double(nadd));
-    detail::advise_huge_pages(cell_vertex_, 4 * c0, 4 * c1);
-    detail::advise_huge_pages(cell_neighbor_, 4 * c0, 4 * c1);
-    detail::advise_huge_pages(cell_mark_, c0, c1);
-  }
+  // The rest of the batch's cells (uniform: a sixth of them, the last 20 MiB of each array, 10^4
+  // page faults) is advised as the batch goes, up to a projection of the final count (see the
+  // insertion loop below).
+  const std::size_t cells0 = cell_mark_.size();
+  std::size_t advised_cells = cells0 + std::size_t(5.5 * double(nadd));
+  auto advise_cells = [&](std::size_t c1) {
+    detail::advise_huge_pages(cell_vertex_, 4 * cells0, 4 * c1);
+    detail::advise_huge_pages(cell_neighbor_, 4 * cells0, 4 * c1);
+    detail::advise_huge_pages(cell_mark_, cells0, c1);
+  };
+  advise_cells(advised_cells);
 
   // Static in-sphere bound for the batch (Meyer & Pion's static filters, as CGAL's Epick):
   // with W_k >= every |fl(p_k - q_k)| for p, q in the bounding box of all vertex slots
@@ -396,17 +410,50 @@ std::vector<Index> Triangulation3::insert_batch_(std::span<const Point3> points,
     pending_.clear();
     for (const Index v : rest) insert_vertex_(v, last_cell_);
   }
-  std::vector<Index> result(points.size());
-  for (std::size_t r = 0; r < order.size(); ++r) {
+  std::pair<std::size_t, std::size_t> half{0, 0};  // (points, cells) at half of the batch
+  for (std::size_t r = 0; r < nadd; ++r) {
     const Index v = base + Index(r);
     if (vertex_state_[v] == VertexState::pending) insert_vertex_(v, last_cell_);
+    // Huge pages for the cells still to come: every 4096 points of the second half of the
+    // batch (most of the last BRIO round, whose cells per point are steady; earlier rounds make
+    // more per point on grids), up to 98% of the count projected from the cells per point of
+    // that half so far, so that the last advised huge page is rarely a partly used one.
+    if (r + 1 == nadd / 2) half = {r + 1, cell_mark_.size()};
+    if ((r & 4095) == 4095 && half.first > 0 && 8 * r > 5 * nadd) {
+      const double per_point =
+          double(cell_mark_.size() - half.second) / double(r + 1 - half.first);
+      const std::size_t c1 =
+          cell_mark_.size() + std::size_t(per_point * double(nadd - r - 1) * 0.98);
+      if (c1 > advised_cells + 4 * CELL_CHUNK) {
+        advised_cells = c1;
+        advise_cells(c1);
+      }
+    }
   }
   lazy_vertex_cells_ = false;
   rebuild_vertex_cells_();
   // Second pass: a dead slot's merge target is final only once every point is in.
-  for (std::size_t r = 0; r < order.size(); ++r) {
+  // result[order[r]] = the vertex of slot base + r, computed in the buffer of `order` (one array
+  // of 4 bytes per point less at the peak, and no zeroed fresh pages): the permutation's cycles
+  // are followed from each position not yet written.
+  auto vertex_of_slot = [&](std::size_t r) {
     const Index v = base + Index(r);
-    result[order[r]] = vertex_state_[v] == VertexState::dead ? vertex_cell_[v] : v;
+    return vertex_state_[v] == VertexState::dead ? vertex_cell_[v] : v;
+  };
+  std::vector<Index> result = std::move(order);
+  std::vector<bool> written(nadd, false);
+  for (std::size_t s = 0; s < nadd; ++s) {
+    if (written[s]) continue;
+    std::size_t r = s, t = result[s];  // writes vertex_of_slot(r) at t = order[r]
+    while (t != s) {
+      const std::size_t next = result[t];  // order[t], consumed before it is overwritten
+      result[t] = vertex_of_slot(r);
+      written[t] = true;
+      r = t;
+      t = next;
+    }
+    result[s] = vertex_of_slot(r);
+    written[s] = true;
   }
   return result;
 }

@@ -34,6 +34,7 @@
 #include <vector>
 
 #include "tessera/delaunay/anatomy.h"
+#include "tessera/delaunay/huge_page_allocator.h"
 #include "tessera/kernel/sign.h"
 #include "tessera/kernel/point.h"
 
@@ -317,20 +318,22 @@ class Triangulation3 {
   bool built_ = false;  ///< the first tetrahedron exists
   Triangulation3Observer* observer_ = nullptr;
 
-  std::vector<Point3> points_;        ///< per vertex slot
-  std::vector<double> weights_;       ///< per vertex slot (regular only, else empty)
-  std::vector<Index> vertex_cell_;    ///< per vertex slot, see I3
+  // The big per-vertex and per-cell arrays start on a 2 MiB boundary (huge pages, see
+  // huge_page_allocator.h).
+  detail::HugePageVector<Point3> points_;   ///< per vertex slot
+  detail::HugePageVector<double> weights_;  ///< per vertex slot (regular only, else empty)
+  detail::HugePageVector<Index> vertex_cell_;  ///< per vertex slot, see I3
   std::vector<VertexState> vertex_state_;
   Index infinite_cell_ = NONE;        ///< one cell incident to INFINITE_VERTEX
 
-  std::vector<Index> cell_vertex_;    ///< 4 per cell (anatomy.h)
-  std::vector<Index> cell_neighbor_;  ///< 4 per cell, encoded 4*c'+k'
-  std::vector<std::uint8_t> cell_mark_;  ///< 1 per cell
+  detail::HugePageVector<Index> cell_vertex_;    ///< 4 per cell (anatomy.h)
+  detail::HugePageVector<Index> cell_neighbor_;  ///< 4 per cell, encoded 4*c'+k'
+  detail::HugePageVector<std::uint8_t> cell_mark_;  ///< 1 per cell
   std::vector<Index> free_cells_;     ///< free cell ids (a stack)
 
   /// Hidden points (regular): cell -> first hidden vertex; hidden_next_[v] chains the others.
   std::unordered_map<Index, Index> hidden_head_;
-  std::vector<Index> hidden_next_;    ///< per vertex slot (regular only)
+  detail::HugePageVector<Index> hidden_next_;  ///< per vertex slot (regular only)
 
   std::vector<Index> pending_;        ///< vertex ids waiting for the first tetrahedron
 
@@ -349,9 +352,9 @@ class Triangulation3 {
   struct EdgeSlot { std::uint64_t key; Index facet; };
   std::vector<EdgeSlot> edge_table_;     ///< edge -> facet, for huge cavities
   std::vector<Index> edge_matrix_;       ///< directed local edge -> facet, nb x nb
-  std::vector<Index> vertex_tag_;        ///< star scratch: slot u + 2 (mod 2^32) of vertex u,
-                                         ///< INFINITE_VERTEX in slot 0; garbage between
-                                         ///< operations (star step (1)); size >= slots + 2
+  /// Star scratch: slot u + 2 (mod 2^32) of vertex u, INFINITE_VERTEX in slot 0; garbage
+  /// between operations (star step (1)); size >= slots + 2.
+  detail::HugePageVector<Index> vertex_tag_;
   std::vector<Index> tagged_;            ///< scratch of the star's vertex tagging (occurrences,
                                          ///< local ids, matrix entries; see star step (1)):
                                          ///< only grows, its size is not the tag count
@@ -386,8 +389,10 @@ class Triangulation3 {
   Index new_cell_();
   /// Marks cell c free (cell_vertex_[4c] = NONE) and pushes it on the free list.
   void free_cell_(Index c);
-  /// Batch insertion of points (weights: null or one per point), already checked finite.
-  std::vector<Index> insert_batch_(std::span<const Point3> points, const double* weights);
+  /// Batch insertion of `points`, or of `weighted` when it is not empty (then `points` is
+  /// ignored), already checked finite.
+  std::vector<Index> insert_batch_(std::span<const Point3> points,
+                                   std::span<const WeightedPoint3> weighted);
   /// Tries to build the first tetrahedron from the pending vertices; then inserts the rest.
   void try_build_();
   /// Builds the initial tetrahedron a, b, c, d (affinely independent) and its 4 infinite cells.
