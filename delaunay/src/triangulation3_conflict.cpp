@@ -128,14 +128,12 @@ inline Sign insphere_zero(const Point3& a, const Point3& b, const Point3& c, con
 }
 
 /// insphere_zero on five points of a small-integer batch (static_exact_insphere_), counted as
-/// an undecided call of the filter.
-/// `key`: optional, see insphere_perturbation_small_batch.
+/// an undecided call of the filter; `y`: insphere_perturbation_small_batch's decision.
 inline Sign insphere_zero_small_batch(const Point3& a, const Point3& b, const Point3& c,
                                       const Point3& d, const Point3& e, Triangulation3Stats& cnt,
-                                      const double* key = nullptr) {
+                                      Sign y) {
   ++cnt.insphere_filter_failures;
-  return insphere_zero(a, b, c, d, e, cnt,
-                       detail::insphere_perturbation_small_batch(a, b, c, d, e, key));
+  return insphere_zero(a, b, c, d, e, cnt, y);
 }
 
 /// The slow part of insphere_ (out of line): the tighter in-line filter with Shewchuk's
@@ -173,7 +171,8 @@ Sign Triangulation3::insphere_(const Point3& a, const Point3& b, const Point3& c
       // Exact in double (insert_batch_): the sign, or the perturbation on an exact zero.
       const double det = sphere_det<false>(a, b, c, d, e, 0, 0, 0, 0, 0);
       if (det != 0) return det < 0 ? Sign::POSITIVE : Sign::NEGATIVE;  // insphere is -sign(det)
-      return insphere_zero_small_batch(a, b, c, d, e, counters_);
+      return insphere_zero_small_batch(a, b, c, d, e, counters_,
+                                       detail::insphere_perturbation_small_batch(a, b, c, d, e));
     }
     const int s = static_sphere_sign(a, b, c, d, e, static_insphere_eps_);
     if (s != 0) [[likely]]
@@ -283,14 +282,18 @@ namespace avx2 {
 /// wide-exponent and small-integer inputs (with and without weights): the same bits, except the
 /// sign of an exactly zero result, which nothing reads (a call is decided only when
 /// |det| > eps > 0); and the same cells as the SSE2 path (TESSERA_DISABLE_AVX2=1).
-/// `key` (optional): receives the perturbation keys of a, b, c, d relative to e
-/// (insphere_perturbation_small_batch's, from the same exact differences of a small-integer
-/// batch), computed only when the caller reads them.
+/// `key` and `orient` (optional, a small-integer batch, where every value here is an exact
+/// integer): receive insphere_perturbation_small_batch_decide's input, the keys of a, b, c, d
+/// relative to e and the orientations with e in place of a, b, c, d, as int32; those are
+/// (bcd, -cda, dab, -abc): orient3d(e,b,c,d) = det[b-e; c-e; d-e] = bcd, orient3d(a,e,c,d) =
+/// det[-(a-e); c-e; d-e] = -cda, orient3d(a,b,e,d) = det[b-e; -(a-e); d-e] = dab and
+/// orient3d(a,b,c,e) = -abc (rows of det[u - a; v - a; w - a] minus a row, then permuted).
 template <bool W>
 [[gnu::always_inline]] inline double sphere_det4(const Point3& a, const Point3& b,
                                                  const Point3& c, const Point3& d, __m256d ex,
                                                  __m256d ey, __m256d ez, __m256d w4,
-                                                 __m256d* key = nullptr) {
+                                                 __m128i* key = nullptr,
+                                                 __m128i* orient = nullptr) {
   // (ax ay cx cy), (bx by dx dy) -> X, Y; (ay az cy cz), (by bz dy dz) -> Z.
   const __m256d A = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(&a.x)),
                                          _mm_loadu_pd(&c.x), 1);
@@ -305,7 +308,8 @@ template <bool W>
   const __m256d Z = _mm256_sub_pd(_mm256_unpackhi_pd(Az, Bz), ez);
   if (key != nullptr) {
     const __m256d s = _mm256_set1_pd(1024.0);
-    *key = _mm256_add_pd(_mm256_mul_pd(_mm256_add_pd(_mm256_mul_pd(X, s), Y), s), Z);
+    *key = _mm256_cvtpd_epi32(
+        _mm256_add_pd(_mm256_mul_pd(_mm256_add_pd(_mm256_mul_pd(X, s), Y), s), Z));
   }
   const __m256d X1 = _mm256_permute4x64_pd(X, 0x39), Y1 = _mm256_permute4x64_pd(Y, 0x39);
   const __m256d X2 = _mm256_permute4x64_pd(X, 0x4E), Y2 = _mm256_permute4x64_pd(Y, 0x4E);
@@ -317,6 +321,10 @@ template <bool W>
       _mm256_mul_pd(Z2, M1));
   __m256d L = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(X, X), _mm256_mul_pd(Y, Y)),
                             _mm256_mul_pd(Z, Z));
+  if (orient != nullptr) {
+    const __m256d flip = _mm256_set_pd(-0.0, 0.0, -0.0, 0.0);  // lanes 1 and 3
+    *orient = _mm256_cvtpd_epi32(_mm256_xor_pd(_mm256_permute4x64_pd(T, 0x39), flip));
+  }
   if constexpr (W) L = _mm256_sub_pd(L, w4);
   else (void)w4;
   const __m256d P = _mm256_mul_pd(_mm256_permute4x64_pd(L, 0x93), T);
@@ -327,7 +335,8 @@ template <bool W>
 /// The batch search of a Delaunay (W false) or regular (W true) triangulation with the static
 /// bound `eps` in front; `slow(n)` (the exact test of cell n) for infinite cells and undecided
 /// calls. EXACT (Delaunay, small-integer batch: the determinant is exact, `eps` is 0): an
-/// undecided call is an exact zero and goes to `zero(nv, keys)` (the perturbation) instead.
+/// undecided call is an exact zero and goes to `zero(nv, y)` instead, y the perturbation's
+/// decision (insphere_perturbation_small_batch_decide).
 /// Returns the number of calls the static stage decided.
 template <bool W, bool EXACT, class Slow, class Zero>
 [[gnu::noinline]] std::uint64_t search(std::vector<Index>& cells, std::vector<Index>& facets,
@@ -344,19 +353,22 @@ template <bool W, bool EXACT, class Slow, class Zero>
       __m256d w4 = we;
       if constexpr (W)  // lane j: w_j - w_e, as the scalar (w - we)
         w4 = _mm256_sub_pd(_mm256_set_pd(wts[nv[3]], wts[nv[2]], wts[nv[1]], wts[nv[0]]), we);
-      __m256d key;
+      __m128i key, orient;
       const double det =
           sphere_det4<W>(pts[nv[0]], pts[nv[1]], pts[nv[2]], pts[nv[3]], ex, ey, ez, w4,
-                         EXACT ? &key : nullptr);
+                         EXACT ? &key : nullptr, EXACT ? &orient : nullptr);
       // One predictable branch (decided or not); the answer itself is a flag, not a branch.
+      // (EXACT on a grid: a third of the calls are exact zeros, but deciding the perturbation on
+      // every call to drop the branch measured 15% slower, 10^6 grid points.)
       if (std::fabs(det) > eps) [[likely]] {
         ++fast;
         return det < 0;  // the predicate is -sign(det)
       }
       if constexpr (EXACT) {
-        alignas(32) double k[4];
-        _mm256_store_pd(k, key);
-        return zero(nv, k);
+        alignas(16) std::int32_t k[4], o[4];
+        _mm_store_si128(reinterpret_cast<__m128i*>(k), key);
+        _mm_store_si128(reinterpret_cast<__m128i*>(o), orient);
+        return zero(nv, detail::insphere_perturbation_small_batch_decide(k, o));
       }
     }
     return slow(n);
@@ -408,10 +420,10 @@ void Triangulation3::find_conflicts_(Index seed, Index v) {
   // value (eps 0) and an undecided call is an exact zero: the perturbation right away (what
   // insphere_ would do after computing the determinant again).
   const bool exact = !regular && static_exact_insphere_;
-  auto zero = [&](const Index* nv, const double* key) {
+  auto zero = [&](const Index* nv, Sign y) {
     ++counters_.insphere_calls;
     return insphere_zero_small_batch(pts[nv[0]], pts[nv[1]], pts[nv[2]], pts[nv[3]], p,
-                                     counters_, key) == Sign::POSITIVE;
+                                     counters_, y) == Sign::POSITIVE;
   };
   // Calls decided by the in-line static stage, added to counters_ at the end.
   std::uint64_t fast_sphere = 0, fast_power = 0;
@@ -449,7 +461,7 @@ void Triangulation3::find_conflicts_(Index seed, Index v) {
         ++fast_sphere;
         return st > 0;
       }
-      if (exact) return zero(nv, nullptr);
+      if (exact) return zero(nv, detail::insphere_perturbation_small_batch(qa, qb, qc, qd, p));
       return insphere_(qa, qb, qc, qd, p) == Sign::POSITIVE;
     }
     if (regular && static_peps > 0 && low_slots(nv)) {

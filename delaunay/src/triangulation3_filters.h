@@ -339,27 +339,50 @@ inline Sign orient3d_small_batch(const Point3& a, const Point3& b, const Point3&
   return sign_of(orient3d_value(a, b, c, d));
 }
 
+/// The decision of insphere_perturbation (above) on five points of a small-integer batch, from
+/// exact integers: `key[j]` orders point j of a, b, c, d lexicographically (e's key is 0, see
+/// insphere_perturbation_small_batch) and `orient[j]` is orient3d's value on a, b, c, d with
+/// point j replaced by e, i.e. (e,b,c,d), (a,e,c,d), (a,b,e,d), (a,b,c,e). No data-dependent
+/// branch (selects and table reads): the two largest by (key, index) as two_largest_of_five,
+/// then the first of them with a nonzero coefficient, e's being NEGATIVE. ZERO when undecided.
+inline Sign insphere_perturbation_small_batch_decide(const std::int32_t* key,
+                                                     const std::int32_t* orient) {
+  int m1 = 0, m2 = 0;
+  std::int32_t k1 = key[0], k2 = INT32_MIN;
+#pragma GCC unroll 4
+  for (int i = 1; i < 5; ++i) {
+    const std::int32_t ki = i < 4 ? key[i] : 0;
+    const bool top = ki >= k1, second = ki >= k2;  // ties: the later point is the larger
+    m2 = top ? m1 : second ? i : m2;
+    k2 = top ? k1 : second ? ki : k2;
+    m1 = top ? i : m1;
+    k1 = top ? ki : k1;
+  }
+  int s[5];
+  for (int j = 0; j < 4; ++j) s[j] = int(orient[j] > 0) - int(orient[j] < 0);
+  s[4] = -1;
+  const int s1 = s[m1];
+  return static_cast<Sign>(s1 + int(s1 == 0) * s[m2]);
+}
+
 /// insphere_perturbation on five points of a small-integer batch: the same decisions, with the
 /// lexicographic order read from one exact key per point and exact orientations
-/// (orient3d_small_batch). Key of q: (dx * 2^10 + dy) * 2^10 + dz with d = q - e (integers of
-/// magnitude <= 2^8, so every step is exact: |key| < 2^29). It orders as (x, y, z)
-/// lexicographically: dx1 > dx2 gives key1 - key2 >= 2^20 - 2^9 * 2^10 - 2^9 > 0 (the y and z
-/// differences are at most 2^9), and likewise for equal dx and dy1 > dy2 (>= 2^10 - 2^9).
-/// `key` (optional) holds the keys of a, b, c, d, computed by the caller.
+/// (orient3d_small_batch), via insphere_perturbation_small_batch_decide. Key of q:
+/// (dx * 2^10 + dy) * 2^10 + dz with d = q - e (integers of magnitude <= 2^8, so every step is
+/// exact: |key| < 2^29). It orders as (x, y, z) lexicographically: dx1 > dx2 gives key1 - key2
+/// >= 2^20 - 2^9 * 2^10 - 2^9 > 0 (the y and z differences are at most 2^9), and likewise for
+/// equal dx and dy1 > dy2 (>= 2^10 - 2^9). The orientations are below 3 * 2^25 in magnitude
+/// (orient3d_small_batch).
 inline Sign insphere_perturbation_small_batch(const Point3& a, const Point3& b, const Point3& c,
-                                              const Point3& d, const Point3& e,
-                                              const double* key = nullptr) {
+                                              const Point3& d, const Point3& e) {
   auto key_of = [&](const Point3& q) {
-    return ((q.x - e.x) * 1024.0 + (q.y - e.y)) * 1024.0 + (q.z - e.z);
+    return std::int32_t(((q.x - e.x) * 1024.0 + (q.y - e.y)) * 1024.0 + (q.z - e.z));
   };
-  double k[5] = {0, 0, 0, 0, 0};
-  if (key != nullptr) {
-    for (int i = 0; i < 4; ++i) k[i] = key[i];
-  } else {
-    k[0] = key_of(a), k[1] = key_of(b), k[2] = key_of(c), k[3] = key_of(d);
-  }
-  const auto m = two_largest_of_five([&](int i, int j) { return k[i] < k[j]; });
-  return insphere_perturbation_decide(a, b, c, d, e, m, orient3d_small_batch);
+  const std::int32_t k[4] = {key_of(a), key_of(b), key_of(c), key_of(d)};
+  const std::int32_t o[4] = {
+      std::int32_t(orient3d_value(e, b, c, d)), std::int32_t(orient3d_value(a, e, c, d)),
+      std::int32_t(orient3d_value(a, b, e, d)), std::int32_t(orient3d_value(a, b, c, e))};
+  return insphere_perturbation_small_batch_decide(k, o);
 }
 
 /// kernel::coplanar_side_of_bounded_circle_perturbed(p, q, r, s) on four points of a
