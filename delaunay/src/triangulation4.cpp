@@ -166,7 +166,7 @@ void Triangulation4::append_cells(std::size_t k, Index* out) {
     const std::size_t more = std::max(cells_.size() / 40 + 64, k);
     reserve_cells(cells_.size() / 10 + more);
   }
-  cells_.resize(cells_.size() + 10 * k, NONE);
+  cells_.resize(cells_.size() + 10 * k);  // uninitialized: star_conflicts() writes them whole
   for (std::size_t i = 0; i < k; ++i) out[i] = Index(c0 + i);
 }
 

@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <memory>
 #include <new>
+#include <utility>
 #include <vector>
 
 namespace tessera::delaunay::detail {
@@ -45,5 +46,27 @@ struct HugePageAllocator {
 /// A std::vector on HugePageAllocator.
 template <class T>
 using HugePageVector = std::vector<T, HugePageAllocator<T>>;
+
+/// HugePageAllocator whose value-less construction leaves the element uninitialized (default
+/// initialization): `resize(n)` on a vector of it only moves the end, for arrays whose new
+/// elements are all written before they are read (the write of a fill is saved).
+template <class T>
+struct DefaultInitHugePageAllocator : HugePageAllocator<T> {
+  DefaultInitHugePageAllocator() = default;
+  template <class U>
+  DefaultInitHugePageAllocator(const DefaultInitHugePageAllocator<U>&) noexcept {}
+
+  /// Default-initializes *p without arguments, else constructs it from them.
+  template <class U, class... Args>
+  void construct(U* p, Args&&... args) {
+    if constexpr (sizeof...(Args) == 0) ::new (static_cast<void*>(p)) U;
+    else ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
+  template <class U>
+  friend bool operator==(const DefaultInitHugePageAllocator&,
+                         const DefaultInitHugePageAllocator<U>&) noexcept {
+    return true;
+  }
+};
 
 }  // namespace tessera::delaunay::detail

@@ -30,6 +30,7 @@
 #include <vector>
 
 #include "tessera/delaunay/anatomy4.h"
+#include "tessera/delaunay/huge_page_allocator.h"
 #include "tessera/kernel/point.h"
 
 namespace tessera::delaunay {
@@ -262,7 +263,8 @@ class Triangulation4 {
   std::vector<std::uint8_t> status_;    // VertexStatus4
   std::vector<Index> ext_of_;           // public vertex id
   std::vector<Index> int_of_;           // per public vertex id: internal number
-  std::vector<Index> cells_;            // 10 per cell (anatomy4.h)
+  // 10 per cell (anatomy4.h); grown uninitialized by append_cells(), the cells are written whole
+  std::vector<Index, detail::DefaultInitHugePageAllocator<Index>> cells_;
   std::vector<Index> free_cells_;       // free cell slots (a stack)
   Index infinite_cell_ = NONE;
   Index last_cell_ = NONE;
