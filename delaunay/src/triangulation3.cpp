@@ -452,8 +452,7 @@ std::vector<Index> Triangulation3::insert_batch_(std::span<const Point3> points,
       r = t;
       t = next;
     }
-    result[s] = vertex_of_slot(r);
-    written[s] = true;
+    result[s] = vertex_of_slot(r);  // the cycle's start: never visited again
   }
   return result;
 }
