@@ -281,7 +281,7 @@ struct BoundCheck {
   double worst = 0;  // max |det - exact| / eps over accepted-range evaluations
   long n = 0;
   void add(const filter::FilterValue& v, const Q& exact) {
-    if (!v.ok) return;
+    if (!v.ok || !std::isfinite(v.eps)) return;  // +inf: orient3d's overflow sentinel, deferred
     ++n;
     Q err = Q(v.det) - exact;
     mpq_abs(err.v, err.v);
@@ -464,4 +464,57 @@ TEST_CASE(
   MESSAGE("diametric worst |err|/eps ", bd.worst, " over ", bd.n);
   CHECK(bd.n > 0);
   CHECK(decided > 0);
+}
+
+TEST_CASE("filter: orient3d has no range test: every column scale, underflow and overflow") {
+  // Each column gets its own binary scale 2^e, e in [-1074, 1023], so that products underflow
+  // (y z ~ 1e-320 next to x ~ 1e200) or the determinant overflows while eps alone would stay
+  // finite; d is near the plane of a, b, c half of the time. The filter may defer but must be
+  // right, and whenever eps is finite |det - exact| <= eps must hold.
+  Gen g(41);
+  BoundCheck b;
+  Tally t;
+  long finite_eps = 0;
+  const int n = 4000 * scale();
+  for (int i = 0; i < n; ++i) {
+    int e[3];
+    for (int& k : e) k = int(g.rng() % 2098) - 1074;
+    if (i % 4 == 0) e[0] = 1000 - int(g.rng() % 40);  // one huge column, tiny others
+    auto pt = [&] {
+      return Point3{std::ldexp(g.uni(-1, 1), e[0]), std::ldexp(g.uni(-1, 1), e[1]),
+                    std::ldexp(g.uni(-1, 1), e[2])};
+    };
+    const Point3 a = pt(), bb = pt(), c = pt();
+    Point3 d = pt();
+    if (i % 2) {
+      const double u = g.uni(-2, 2), v = g.uni(-2, 2);
+      for (std::size_t k = 0; k < 3; ++k) {
+        const double dk = a[k] + u * (bb[k] - a[k]) + v * (c[k] - a[k]);
+        if (std::isfinite(dk)) d[k] = jitter(g, dk, std::ldexp(1.0, e[k]));
+      }
+    }
+    if (!std::isfinite(d.x) || !std::isfinite(d.y) || !std::isfinite(d.z)) continue;
+    const Point3* x[] = {&bb, &c, &d};
+    const Q exact = det(rows(x, nullptr, 3, a, 0, 3, false));
+    const filter::FilterValue v = filter::orient3d_value(a, bb, c, d);
+    if (std::isfinite(v.eps)) ++finite_eps;
+    b.add(v, exact);
+    t.add(filter::orient3d(a, bb, c, d), Sign(mpq_sgn(exact.v)));
+  }
+  // the overflow sentinel: det = t1 - t2 + t3 with t1 = 1.8e308 (+inf in double: its minor is
+  // 2YZ), t2 = 1e308, t3 = -1e308 evaluates to +inf while the exact determinant is about -2e307;
+  // X*Y*Z = 1e308 is finite, so eps = C*X*Y*Z alone would be 5e293 and accept the wrong sign
+  const Point3 o{0, 0, 0}, ob{0.9e102, 1e103, 0}, oc{1e102, 1e103, 1e103},
+      od{-1e102, -1e103, 1e103};
+  CHECK(std::isinf(filter::orient3d_value(o, ob, oc, od).det));
+  CHECK(filter::orient3d(o, ob, oc, od) == 0);
+  CHECK(orient3d(o, ob, oc, od) == Sign::NEGATIVE);
+  // differences of +-1e308 overflow, the exact stage decides
+  const Point3 h0{-1e308, 0, 0}, h1{1e308, 0, 0}, h2{0, 1e308, 0}, h3{0, 0, 1e308};
+  CHECK(filter::orient3d(h0, h1, h2, h3) == 0);
+  CHECK(orient3d(h0, h1, h2, h3) == Sign::POSITIVE);
+  MESSAGE("orient3d mixed scales: decided ", t.decided, " deferred ", t.deferred,
+          " finite eps ", finite_eps, " worst |err|/eps ", b.worst);
+  CHECK(t.decided > n / 10);
+  CHECK(t.deferred > 0);
 }

@@ -35,7 +35,20 @@
 /// - orient2d (projected, 2x2): minor V = 2XY, E = 8uXY  => C = 9u,       lo = 1e-146, hi = 1e153.
 /// - orient3d: det = (u_x m1 - v_x m2) + w_x m3, 2x2 minors m: V = 2YZ, E = 8uYZ; a term
 ///   x*m: V = 2XYZ, E = 12uXYZ; two terms: E = 28u, V = 4; three: V = 6XYZ, E = 46uXYZ
-///   => C = 47u = 5.2180e-15,  lo = 1e-97 (eps >= 5e-306), hi = 1e102 (6 hi^3 < DBL_MAX).
+///   => C = 47u = 5.2180e-15. orient3d needs no range test (the cheapest filter, see
+///   orient3d_value); instead:
+///   * Floors: eps = C X'Y'Z' with X' = max(X, f), Y', Z' likewise, f = kOrient3dFloor = 1e-90.
+///     With underflow a product has error <= u|p| + eta (a sum or difference that underflows is
+///     exact), so E(det) <= 46uXYZ + 6X eta + 3 eta; C X'Y'Z' - 46uXYZ >= u X'Y'Z', and
+///     (u/2) X' f^2 >= 6 X eta, (u/2) f^3 >= 3 eta: the extra u still covers the eta terms, the
+///     higher-order terms and eps's own roundings (relative 3e-37 of it goes to the eta terms).
+///   * Overflow sentinel: eps is computed as (C/8) (X' (Y' (8 Z'))), every factor >= f, every
+///     partial product >= 8 f^2 and the result >= C f^3 = 5e-285, all normal (relative roundings
+///     only; the scalings by 8 are exact). If eps is finite then 8 Y'Z' and 8 X'Y'Z' are at most
+///     DBL_MAX (1 + 2u), so no product, minor or sum of det (<= 2YZ, <= 6XYZ) overflowed and the
+///     bound holds; if eps is +inf, |det| > eps is false and the exact stage decides.
+///   * NaN / infinite input: a NaN difference makes det NaN (every difference enters det); an
+///     infinite one without NaN makes its column maximum, hence eps, +inf (no factor is 0).
 /// - insphere: rows a..d translated by the query e, columns (x, y, z, l), lift
 ///   l = (x^2 + y^2) + z^2: V = L = X^2+Y^2+Z^2, E = 5uL. Evaluated (impl::sphere3_lanes) by
 ///   Laplace expansion on columns (x, z) | (y, l), two lanes at a time: packed minors
@@ -113,7 +126,7 @@ inline constexpr double kU = 0x1p-53;  ///< unit roundoff
 inline constexpr double kOrient2dC = 9 * kU;
 inline constexpr double kOrient2dLo = 1e-146, kOrient2dHi = 1e153;
 inline constexpr double kOrient3dC = 47 * kU;
-inline constexpr double kOrient3dLo = 1e-97, kOrient3dHi = 1e102;
+inline constexpr double kOrient3dFloor = 1e-90;  ///< f of the derivation: X' = max(X, f)
 inline constexpr double kInsphereC = 377 * kU;
 inline constexpr double kPower3C = 401 * kU;
 inline constexpr double kSphere3Lo = 1e-58, kSphere3Hi = 1e61;
@@ -162,6 +175,14 @@ TESSERA_FILTER_INLINE double amax(double a, double b) { return vmax(std::fabs(a)
 /// order of the operations differs from a scalar evaluation, and the constants are derived for
 /// the order written here.
 namespace simd {
+/// A 16-byte constant for the memory operand of an SSE instruction.
+struct alignas(16) Const2 {
+  double v[2];
+};
+inline constexpr Const2 kAbsMask2{{__builtin_bit_cast(double, 0x7fffffffffffffffULL),
+                                   __builtin_bit_cast(double, 0x7fffffffffffffffULL)}};
+/// orient3d's floor f on the column maxima, in both lanes.
+inline constexpr Const2 kOrient3dFloor2{{kOrient3dFloor, kOrient3dFloor}};
 #if defined(__SSE2__)
 struct D2 {
   __m128d v;
@@ -177,8 +198,25 @@ TESSERA_FILTER_INLINE D2 lo_lo(D2 a, D2 b) { return {_mm_unpacklo_pd(a.v, b.v)};
 TESSERA_FILTER_INLINE D2 hi_hi(D2 a, D2 b) { return {_mm_unpackhi_pd(a.v, b.v)}; }    ///< (a1, b1)
 TESSERA_FILTER_INLINE D2 lo_hi(D2 a, D2 b) { return {_mm_shuffle_pd(a.v, b.v, 2)}; }  ///< (a0, b1)
 TESSERA_FILTER_INLINE D2 hi_lo(D2 a, D2 b) { return {_mm_shuffle_pd(a.v, b.v, 1)}; }  ///< (a1, b0)
-/// |a| lane-wise (clears the sign bits).
-TESSERA_FILTER_INLINE D2 abs2(D2 a) { return {_mm_andnot_pd(_mm_set1_pd(-0.0), a.v)}; }
+/// |a| lane-wise (clears the sign bits). The mask is a memory operand: GCC otherwise rebuilds the
+/// broadcast constant from a scalar (movsd + unpcklpd) inside loops that are short of registers.
+TESSERA_FILTER_INLINE D2 abs2(D2 a) {
+#if defined(__GNUC__)
+  asm("andpd %1, %0" : "+x"(a.v) : "m"(kAbsMask2));
+  return a;
+#else
+  return {_mm_and_pd(a.v, _mm_load_pd(kAbsMask2.v))};
+#endif
+}
+/// Lane-wise max(a, c) with c a constant in memory (maxpd with a memory operand, see abs2).
+TESSERA_FILTER_INLINE D2 max2(D2 a, const Const2& c) {
+#if defined(__GNUC__)
+  asm("maxpd %1, %0" : "+x"(a.v) : "m"(c));
+  return a;
+#else
+  return {_mm_max_pd(a.v, _mm_load_pd(c.v))};
+#endif
+}
 /// Lane-wise a > b ? a : b and a < b ? a : b (maxpd/minpd: no branch; NaN may be dropped, the
 /// determinant carries it instead).
 TESSERA_FILTER_INLINE D2 max2(D2 a, D2 b) { return {_mm_max_pd(a.v, b.v)}; }
@@ -189,7 +227,10 @@ TESSERA_FILTER_INLINE double sqrt1(double a) {
   return a;
 }
 TESSERA_FILTER_INLINE double lo(D2 a) { return _mm_cvtsd_f64(a.v); }
-TESSERA_FILTER_INLINE double hi(D2 a) { return _mm_cvtsd_f64(_mm_unpackhi_pd(a.v, a.v)); }
+/// Lane 1 as a scalar. pshufd leaves its source intact, where unpckhpd needs a register copy.
+TESSERA_FILTER_INLINE double hi(D2 a) {
+  return _mm_cvtsd_f64(_mm_castsi128_pd(_mm_shuffle_epi32(_mm_castpd_si128(a.v), 0xee)));
+}
 /// Both lanes of mn >= lo_bound and both lanes of mx <= hi_bound (false on NaN).
 TESSERA_FILTER_INLINE bool in_range(D2 mn, D2 mx, double lo_bound, double hi_bound) {
   const __m128d c = _mm_and_pd(_mm_cmpge_pd(mn.v, _mm_set1_pd(lo_bound)),
@@ -217,6 +258,7 @@ TESSERA_FILTER_INLINE D2 lo_hi(D2 x, D2 y) { return {x.a, y.b}; }
 TESSERA_FILTER_INLINE D2 hi_lo(D2 x, D2 y) { return {x.b, y.a}; }
 TESSERA_FILTER_INLINE D2 abs2(D2 x) { return {std::fabs(x.a), std::fabs(x.b)}; }
 TESSERA_FILTER_INLINE D2 max2(D2 x, D2 y) { return {x.a > y.a ? x.a : y.a, x.b > y.b ? x.b : y.b}; }
+TESSERA_FILTER_INLINE D2 max2(D2 x, const Const2& c) { return max2(x, D2{c.v[0], c.v[1]}); }
 TESSERA_FILTER_INLINE D2 min2(D2 x, D2 y) { return {x.a < y.a ? x.a : y.a, x.b < y.b ? x.b : y.b}; }
 TESSERA_FILTER_INLINE double sqrt1(double a) { return std::sqrt(a); }
 TESSERA_FILTER_INLINE double lo(D2 x) { return x.a; }
@@ -358,7 +400,9 @@ TESSERA_FILTER_INLINE int orient2d(const Point3& p, const Point3& q, const Point
 /// Raw evaluation behind orient3d() (determinant). The translations and the column maxima are
 /// computed two lanes at a time ((x,y) and (y,z) pairs, simd2.h-style helpers above); the
 /// determinant is the scalar expansion of the derivation (the y differences of both pairs are the
-/// same roundings of the same operands).
+/// same roundings of the same operands). No range test: floors on the maxima and an overflow
+/// sentinel in eps's product make |det| > eps certain for every input (derivation above), which
+/// saves the compare-and-branch of the other filters on the most frequent predicate.
 TESSERA_FILTER_INLINE FilterValue orient3d_value(const Point3& a, const Point3& b, const Point3& c,
                                   const Point3& d) {
   using namespace simd;
@@ -373,11 +417,10 @@ TESSERA_FILTER_INLINE FilterValue orient3d_value(const Point3& a, const Point3& 
   const double m2 = bay * daz - baz * day;
   const double m3 = bay * caz - baz * cay;
   const double det = (bax * m1 - cax * m2) + dax * m3;
-  const D2 mxy = max2(max2(abs2(bxy), abs2(cxy)), abs2(dxy));  // (X, Y)
-  const D2 myz = max2(max2(abs2(byz), abs2(cyz)), abs2(dyz));  // (Y, Z)
-  const double eps = (kOrient3dC * lo(mxy)) * lo(myz) * hi(myz);
-  const bool ok = in_range(min2(mxy, myz), max2(mxy, myz), kOrient3dLo, kOrient3dHi);
-  return FilterValue{det, eps, ok};
+  const D2 mxy = max2(max2(max2(abs2(bxy), abs2(cxy)), abs2(dxy)), kOrient3dFloor2);  // (X', Y')
+  const D2 myz = max2(max2(max2(abs2(byz), abs2(cyz)), abs2(dyz)), kOrient3dFloor2);  // (Y', Z')
+  const double eps = (kOrient3dC / 8) * (lo(mxy) * (lo(myz) * (hi(myz) * 8)));
+  return FilterValue{det, eps, true};  // in range by construction: floors and overflow sentinel
 }
 /// orient3d(a,b,c,d) = sign det[b-a; c-a; d-a].
 TESSERA_FILTER_INLINE int orient3d(const Point3& a, const Point3& b, const Point3& c, const Point3& d) {
