@@ -203,23 +203,49 @@ struct Pair {
   bool operator<(const Pair& o) const { return k != o.k ? k < o.k : i < o.i; }
 };
 
-/// Frees a scratch() array.
+/// The caller's scratch memory (SpatialSortOptions::scratch), handed out from the front in
+/// 64-byte aligned pieces; empty when the caller gave none or it is too small for the sort.
+struct Arena {
+  std::byte* next = nullptr;
+  std::byte* end = nullptr;
+};
+
+/// Frees a scratch() array that was allocated (not carved from the arena).
 template <class T>
 struct ScratchDeleter {
   std::size_t n;
-  void operator()(T* p) const { detail::HugePageAllocator<T>().deallocate(p, n); }
+  bool owned;
+  void operator()(T* p) const {
+    if (owned) detail::HugePageAllocator<T>().deallocate(p, n);
+  }
 };
 
 /// An uninitialized scratch array of n elements of a trivial type (every element is written
-/// before it is read: no zeroing pass), 2 MiB-aligned and on huge pages (huge_pages.h): freed
-/// before the triangulation's peak, so the partly used last huge page costs no peak memory, and
-/// it saves a page fault per 4 KiB.
+/// before it is read: no zeroing pass): from the arena when it has room, else allocated,
+/// 2 MiB-aligned and on huge pages (huge_pages.h): freed before the triangulation's peak, so the
+/// partly used last huge page costs no peak memory, and it saves a page fault per 4 KiB.
 template <class T>
-std::unique_ptr<T[], ScratchDeleter<T>> scratch(std::size_t n) {
-  static_assert(std::is_trivial_v<T>);
+std::unique_ptr<T[], ScratchDeleter<T>> scratch(std::size_t n, Arena& arena) {
+  static_assert(std::is_trivial_v<T> && alignof(T) <= 64);
+  const std::size_t bytes = (n * sizeof(T) + 63) & ~std::size_t(63);
+  if (arena.next != nullptr && std::size_t(arena.end - arena.next) >= bytes) {
+    T* a = reinterpret_cast<T*>(arena.next);
+    arena.next += bytes;
+    return {a, ScratchDeleter<T>{n, false}};
+  }
   T* a = detail::HugePageAllocator<T>().allocate(n);
   detail::advise_huge_pages_bytes(a, 0, n * sizeof(T), detail::kHugePageBytes);
-  return {a, ScratchDeleter<T>{n}};
+  return {a, ScratchDeleter<T>{n, true}};
+}
+
+/// The arena of options.scratch when it holds spatial_sort_scratch_bytes(n), else empty.
+Arena arena_of(const SpatialSortOptions& options, std::size_t n) {
+  if (options.scratch == nullptr || options.scratch_bytes < spatial_sort_scratch_bytes(n))
+    return {};
+  std::byte* const b = static_cast<std::byte*>(options.scratch);
+  std::byte* const a = reinterpret_cast<std::byte*>(
+      (reinterpret_cast<std::uintptr_t>(b) + 63) & ~std::uintptr_t(63));
+  return {a, b + options.scratch_bytes};
 }
 
 /// Stable LSD radix sort of [a, a + m) on the low `key_bits` bits of the keys (11-bit digits),
@@ -254,7 +280,7 @@ void radix_sort(E* a, E* tmp, std::size_t m, int key_bits) {
 /// first) with a counting sort in input order, then each round is sorted by key.
 template <class E>
 std::vector<Index> order_rounds(const std::uint64_t* keys, std::size_t n, int key_bits,
-                                const SpatialSortOptions& options) {
+                                const SpatialSortOptions& options, Arena& arena) {
   // Number of rounds, as the prefix scheme would make them.
   int rounds = 1;
   double ratio = 0;
@@ -273,7 +299,7 @@ std::vector<Index> order_rounds(const std::uint64_t* keys, std::size_t n, int ke
   for (int k = 1; k < rounds; ++k)
     threshold[std::size_t(k)] = std::uint64_t(std::ldexp(std::pow(ratio, k), 53));
   // rounds <= 1 + log(2^32) / log(1 / 0.9) < 256 for any n of 32-bit indices.
-  std::vector<std::uint8_t> round_of(rounds > 1 ? n : 0);
+  const auto round_of = scratch<std::uint8_t>(rounds > 1 ? n : 0, arena);
   std::vector<std::size_t> start(std::size_t(rounds) + 1, 0);
   if (rounds > 1) {
     const std::uint64_t seed = mix64(options.seed ^ 0x9e3779b97f4a7c15ULL);
@@ -288,7 +314,7 @@ std::vector<Index> order_rounds(const std::uint64_t* keys, std::size_t n, int ke
     start[1] = n;
   }
   for (int k = 0; k < rounds; ++k) start[std::size_t(k) + 1] += start[std::size_t(k)];
-  const auto items = scratch<E>(n);
+  const auto items = scratch<E>(n, arena);
   {
     std::vector<std::size_t> fill(start.begin(), start.end() - 1);
     for (std::size_t i = 0; i < n; ++i)
@@ -298,7 +324,7 @@ std::vector<Index> order_rounds(const std::uint64_t* keys, std::size_t n, int ke
   std::size_t largest = 0;
   for (int k = 0; k < rounds; ++k)
     largest = std::max(largest, start[std::size_t(k) + 1] - start[std::size_t(k)]);
-  const auto tmp = scratch<E>(largest >= 4096 ? largest : 0);
+  const auto tmp = scratch<E>(largest >= 4096 ? largest : 0, arena);
   for (int k = 0; k < rounds; ++k) {
     E* a = items.get() + start[std::size_t(k)];
     const std::size_t m = start[std::size_t(k) + 1] - start[std::size_t(k)];
@@ -324,11 +350,18 @@ std::vector<Index> spatial_sort(const double* coords, std::size_t n,
   if (n < 2) return std::vector<Index>(n, Index(0));
   const Grid<D> g = make_grid<D>(coords, n);
   // Keys in input order (sequential reads of the coordinates).
-  const auto keys = scratch<std::uint64_t>(n);
+  Arena arena = arena_of(options, n);
+  const auto keys = scratch<std::uint64_t>(n, arena);
   keys_dispatch<D>(g, coords, n, keys.get(), std::make_integer_sequence<int, 63 / D - 3>{});
   const int key_bits = D * g.bits;
-  return key_bits <= 32 ? order_rounds<Packed>(keys.get(), n, key_bits, options)
-                        : order_rounds<Pair>(keys.get(), n, key_bits, options);
+  return key_bits <= 32 ? order_rounds<Packed>(keys.get(), n, key_bits, options, arena)
+                        : order_rounds<Pair>(keys.get(), n, key_bits, options, arena);
+}
+
+std::size_t spatial_sort_scratch_bytes(std::size_t n) {
+  // keys, round_of, items and the radix buffer (at most n each, Pair elements at worst), each
+  // rounded up to 64 bytes, and the alignment of the start (five roundings of < 64 bytes).
+  return 8 * n + n + 2 * sizeof(Pair) * n + 5 * 64;
 }
 
 template std::uint64_t hilbert_key<2>(const std::uint32_t (&)[2], int);

@@ -180,20 +180,20 @@ InsertOutcome Triangulation3::insert_vertex_(Index v, Index hint) {
 // ---- degenerate start ------------------------------------------------------------------------
 
 namespace {
-/// Finds four affinely independent points among `ids` (in order); returns false if none.
-template <class GetPoint>
-bool find_simplex(const std::vector<Index>& ids, GetPoint&& pt, std::array<std::size_t, 4>& out) {
-  const std::size_t n = ids.size();
+/// Finds four affinely independent points among the n vertices id(0), ..., id(n - 1) (in
+/// order); `out` receives their positions i. Returns false if there are none.
+template <class IdOf, class GetPoint>
+bool find_simplex(std::size_t n, IdOf&& id, GetPoint&& pt, std::array<std::size_t, 4>& out) {
   if (n < 4) return false;
+  auto p = [&](std::size_t i) -> const Point3& { return pt(id(i)); };
   std::size_t i1 = 1;
-  while (i1 < n && pt(ids[i1]) == pt(ids[0])) ++i1;
+  while (i1 < n && p(i1) == p(0)) ++i1;
   if (i1 >= n) return false;
   std::size_t i2 = i1 + 1;
-  while (i2 < n && kp::coplanar_orient(pt(ids[0]), pt(ids[i1]), pt(ids[i2])) == Sign::ZERO) ++i2;
+  while (i2 < n && kp::coplanar_orient(p(0), p(i1), p(i2)) == Sign::ZERO) ++i2;
   if (i2 >= n) return false;
   std::size_t i3 = i2 + 1;
-  while (i3 < n && kp::orient3d(pt(ids[0]), pt(ids[i1]), pt(ids[i2]), pt(ids[i3])) == Sign::ZERO)
-    ++i3;
+  while (i3 < n && kp::orient3d(p(0), p(i1), p(i2), p(i3)) == Sign::ZERO) ++i3;
   if (i3 >= n) return false;
   out = {0, i1, i2, i3};
   return true;
@@ -203,7 +203,9 @@ bool find_simplex(const std::vector<Index>& ids, GetPoint&& pt, std::array<std::
 void Triangulation3::try_build_() {
   if (built_) return;
   std::array<std::size_t, 4> s;
-  if (!find_simplex(pending_, [&](Index v) -> const Point3& { return points_[v]; }, s)) return;
+  if (!find_simplex(pending_.size(), [&](std::size_t i) { return pending_[i]; },
+                    [&](Index v) -> const Point3& { return points_[v]; }, s))
+    return;
   build_first_cell_(pending_[s[0]], pending_[s[1]], pending_[s[2]], pending_[s[3]]);
   std::vector<Index> rest;
   for (std::size_t i = 0; i < pending_.size(); ++i)
@@ -246,15 +248,48 @@ std::vector<Index> Triangulation3::insert_batch_(std::span<const Point3> points,
   // Huge pages (advise_huge_pages) for the vertex arrays read at random by the search and the
   // star, before their first touch (the fills below touch the new slots nb0..nv - 1 exactly).
   detail::advise_huge_pages(points_, nb0, nv, detail::kHugePageBytes);
+  // ~6.7 cells per vertex for uniform points; reserved pages never touched cost no RSS.
+  const std::size_t want = std::size_t(7.0 * double(nv)) + 64;
+  if (cell_mark_.capacity() < want) {
+    cell_vertex_.reserve(4 * want);
+    cell_neighbor_.reserve(4 * want);
+    cell_mark_.reserve(want);
+  }
+  // Huge pages for the cell arrays, which the insertions read at random (advise_huge_pages;
+  // before the sort, which uses their front, below). They are filled in order from the front as
+  // cells are created: advised up to a low estimate of the cells the batch makes, 5.5 per point
+  // (measured: 5.9 on integer grids, 6.4 per vertex and 5.8 per point with uniform weights in
+  // [0,1e-4), 6.7 uniform), so that the last, partly used huge page is rarely one of them;
+  // points on a sphere (3 per point) or heavily hidden weighted points make fewer, and
+  // then up to 2 MiB per array is resident unused.
+  // The rest of the batch's cells (uniform: a sixth of them, the last 20 MiB of each array, 10^4
+  // page faults) is advised as the batch goes, up to a projection of the final count (see the
+  // insertion loop below).
+  const std::size_t cells0 = cell_mark_.size();
+  std::size_t advised_cells = cells0 + std::size_t(5.5 * double(n));
+  auto advise_cells = [&](std::size_t c1) {
+    detail::advise_huge_pages(cell_vertex_, 4 * cells0, 4 * c1);
+    detail::advise_huge_pages(cell_neighbor_, 4 * cells0, 4 * c1);
+    detail::advise_huge_pages(cell_mark_, cells0, c1);
+  };
+  advise_cells(advised_cells);
+
+  // The sort's temporary arrays (keys, rounds, radix buffers: about 25 bytes per point) go to
+  // the front of cell_vertex_'s reserved capacity, which the batch's first cells fill next: their
+  // pages are faulted in (and zeroed by the kernel) once, not once for the sort and once more for
+  // the cells (about a tenth of the batch's fresh memory; its system time is mostly that).
+  SpatialSortOptions sort_options;
+  sort_options.scratch = cell_vertex_.data() + cell_vertex_.size();
+  sort_options.scratch_bytes = (cell_vertex_.capacity() - cell_vertex_.size()) * sizeof(Index);
   std::vector<Index> order;
   if (weighted.empty()) {
-    order = spatial_sort(points);
+    order = spatial_sort(points, sort_options);
   } else {
     // The sort reads packed coordinates: the new slots of points_ hold them in input order
     // meanwhile (no copy of the input: 32 bytes per point less at the peak, fewer fresh pages).
     points_.resize(nv);
     for (std::size_t i = 0; i < n; ++i) points_[nb0 + i] = weighted[i].p;
-    order = spatial_sort(std::span<const Point3>(points_).subspan(nb0));
+    order = spatial_sort(std::span<const Point3>(points_).subspan(nb0), sort_options);
   }
 
   std::array<std::size_t, 4> simplex{};
@@ -262,18 +297,19 @@ std::vector<Index> Triangulation3::insert_batch_(std::span<const Point3> points,
   if (!built_) {
     // Candidates: pending vertices first, then the new points in insertion order. Checked before
     // anything changes, so that a degenerate input leaves the triangulation as it was.
-    std::vector<Index> cand = pending_;
-    for (std::size_t r = 0; r < order.size(); ++r) cand.push_back(base + Index(r));
+    // (Listed on the fly: the candidates are rarely more than the first few.)
+    const std::size_t np = pending_.size();
+    auto cand = [&](std::size_t i) { return i < np ? pending_[i] : base + Index(i - np); };
     auto pt = [&](Index v) -> const Point3& {
       return v < base ? points_[v] : input(order[v - base]);
     };
-    if (!find_simplex(cand, pt, simplex)) {
+    if (!find_simplex(np + order.size(), cand, pt, simplex)) {
       points_.resize(nb0);
       throw InvalidInput("Triangulation3::insert: all points lie in one plane (fewer than 4 "
                          "affinely independent points)");
     }
     build_now = true;
-    for (std::size_t& x : simplex) x = cand[x];  // now vertex ids
+    for (std::size_t& x : simplex) x = cand(x);  // now vertex ids
   }
   vertex_cell_.reserve(nv);
   vertex_state_.reserve(nv);
@@ -281,13 +317,6 @@ std::vector<Index> Triangulation3::insert_batch_(std::span<const Point3> points,
   if (is_regular()) {
     weights_.reserve(nv);
     hidden_next_.reserve(nv);
-  }
-  // ~6.7 cells per vertex for uniform points; reserved pages never touched cost no RSS.
-  const std::size_t want = std::size_t(7.0 * double(nv)) + 64;
-  if (cell_mark_.capacity() < want) {
-    cell_vertex_.reserve(4 * want);
-    cell_neighbor_.reserve(4 * want);
-    cell_mark_.reserve(want);
   }
   // Vertex ids follow the insertion order, so that consecutive insertions touch neighbouring
   // memory (points_, vertex_cell_): input point order[r] becomes vertex base + r.
@@ -301,32 +330,20 @@ std::vector<Index> Triangulation3::insert_batch_(std::span<const Point3> points,
   vertex_cell_.resize(nb0 + nadd, NONE);
   vertex_state_.resize(nb0 + nadd, VertexState::pending);
   vertex_tag_.resize(nb0 + nadd + 2, NONE);
-  for (std::size_t r = 0; r < nadd; ++r) points_[nb0 + r] = input(order[r]);
   if (is_regular()) {
-    weights_.resize(nb0 + nadd);
+    weights_.resize(nb0 + nadd);  // 0 for unweighted points
     hidden_next_.resize(nb0 + nadd, NONE);
-    for (std::size_t r = 0; r < nadd; ++r)
-      weights_[nb0 + r] = weighted.empty() ? 0.0 : weighted[order[r]].w;
   }
-  // Huge pages for the cell arrays, which the insertions read at random (advise_huge_pages; the
-  // vertex arrays were advised before their fill above). They are filled in order from the
-  // front as cells are created: advised up to a low estimate of the cells the batch makes, 5.5
-  // per point (measured: 5.9 on integer grids, 6.4 per vertex and 5.8 per point with uniform
-  // weights in [0,1e-4), 6.7 uniform), so that the last, partly used huge page is rarely one of
-  // them; points on a sphere (3 per point) or heavily hidden weighted points make fewer, and
-  // then up to 2 MiB per array is resident unused.
-  // The rest of the batch's cells (uniform: a sixth of them, the last 20 MiB of each array, 10^4
-  // page faults) is advised as the batch goes, up to a projection of the final count (see the
-  // insertion loop below).
-  const std::size_t cells0 = cell_mark_.size();
-  std::size_t advised_cells = cells0 + std::size_t(5.5 * double(nadd));
-  auto advise_cells = [&](std::size_t c1) {
-    detail::advise_huge_pages(cell_vertex_, 4 * cells0, 4 * c1);
-    detail::advise_huge_pages(cell_neighbor_, 4 * cells0, 4 * c1);
-    detail::advise_huge_pages(cell_mark_, cells0, c1);
-  };
-  advise_cells(advised_cells);
-
+  if (weighted.empty()) {
+    for (std::size_t r = 0; r < nadd; ++r) points_[nb0 + r] = points[order[r]];
+  } else {
+    // One gather for point and weight (the same 32 bytes of the input, a cache miss each).
+    for (std::size_t r = 0; r < nadd; ++r) {
+      const WeightedPoint3& q = weighted[order[r]];
+      points_[nb0 + r] = q.p;
+      weights_[nb0 + r] = q.w;
+    }
+  }
   // Static in-sphere bound for the batch (Meyer & Pion's static filters, as CGAL's Epick):
   // with W_k >= every |fl(p_k - q_k)| for p, q in the bounding box of all vertex slots
   // (rounding is monotone, so W_k = (hi_k - lo_k) rounded up bounds every computed difference),

@@ -337,7 +337,8 @@ template <bool W>
 /// calls. EXACT (Delaunay, small-integer batch: the determinant is exact, `eps` is 0): an
 /// undecided call is an exact zero and goes to `zero(nv, y)` instead, y the perturbation's
 /// decision (insphere_perturbation_small_batch_decide).
-/// Returns the number of calls the static stage decided.
+/// Returns the number of calls the static stage decided (the tests minus the undecided ones:
+/// no counter in the loop, whose register pressure kept it in memory).
 template <bool W, bool EXACT, class Slow, class Zero>
 [[gnu::noinline]] std::uint64_t search(std::vector<Index>& cells, std::vector<Index>& facets,
                                        std::vector<Index>& scratch, std::size_t nq,
@@ -347,8 +348,9 @@ template <bool W, bool EXACT, class Slow, class Zero>
                                        Zero&& zero) {
   const __m256d ex = _mm256_set1_pd(p.x), ey = _mm256_set1_pd(p.y), ez = _mm256_set1_pd(p.z);
   const __m256d we = _mm256_set1_pd(wp);
-  std::uint64_t fast = 0;
-  conflict_search(cells, facets, scratch, nq, cnb, cvx, cmk, [&](Index n, const Index* nv) {
+  std::uint64_t undecided = 0;
+  const std::size_t tested =
+      conflict_search(cells, facets, scratch, nq, cnb, cvx, cmk, [&](Index n, const Index* nv) {
     if (low_slots(nv)) [[likely]] {
       __m256d w4 = we;
       if constexpr (W)  // lane j: w_j - w_e, as the scalar (w - we)
@@ -360,20 +362,21 @@ template <bool W, bool EXACT, class Slow, class Zero>
       // One predictable branch (decided or not); the answer itself is a flag, not a branch.
       // (EXACT on a grid: a third of the calls are exact zeros, but deciding the perturbation on
       // every call to drop the branch measured 15% slower, 10^6 grid points.)
-      if (std::fabs(det) > eps) [[likely]] {
-        ++fast;
+      if (std::fabs(det) > eps) [[likely]]
         return det < 0;  // the predicate is -sign(det)
-      }
+      ++undecided;
       if constexpr (EXACT) {
         alignas(16) std::int32_t k[4], o[4];
         _mm_store_si128(reinterpret_cast<__m128i*>(k), key);
         _mm_store_si128(reinterpret_cast<__m128i*>(o), orient);
         return zero(nv, detail::insphere_perturbation_small_batch_decide(k, o));
       }
+    } else {
+      ++undecided;
     }
     return slow(n);
   });
-  return fast;
+  return tested - undecided;
 }
 
 }  // namespace avx2

@@ -20,14 +20,15 @@
 /// once, in queue order), but no branch depends on the marks or the answers: the search's
 /// loads are cache misses (the cells around a new point were last touched a BRIO round ago),
 /// and a mispredicted branch per visit would keep them from overlapping.
+/// Returns the number of cells tested (calls of `test`).
 template <class Test>
-[[gnu::always_inline]] inline void conflict_search(std::vector<Index>& cells,
+[[gnu::always_inline]] inline std::size_t conflict_search(std::vector<Index>& cells,
                                                    std::vector<Index>& facets,
                                                    std::vector<Index>& scratch, std::size_t nq,
                                                    const Index* const cnb, const Index* const cvx,
                                                    std::uint8_t* const cmk, Test&& test) {
   constexpr std::uint8_t CONFLICT = 1, TESTED = 2;  // Triangulation3::MARK_* (static_assert'ed)
-  std::size_t lo = 0;
+  std::size_t lo = 0, tested = 0;
   while (lo < nq) {
     const std::size_t hi = nq;
     if (scratch.size() < 4 * (hi - lo)) scratch.resize(std::max<std::size_t>(4 * (hi - lo), 256));
@@ -47,6 +48,7 @@ template <class Test>
         __builtin_prefetch(&cvx[4 * std::size_t(n)]);
       }
     }
+    tested += nc;
     if (cells.size() < nq + nc) cells.resize(std::max(nq + nc, 2 * cells.size()));
     Index* const cw = cells.data();
     for (std::size_t j = 0; j < nc; ++j) {  // (c)
@@ -76,4 +78,5 @@ template <class Test>
     }
   }
   facets.resize(nbf);
+  return tested;
 }

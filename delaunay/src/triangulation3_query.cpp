@@ -143,7 +143,7 @@ Triangulation3Stats Triangulation3::stats() const {
                    cell_vertex_.capacity() * sizeof(Index) +
                    cell_neighbor_.capacity() * sizeof(Index) + cell_mark_.capacity() +
                    free_cells_.capacity() * sizeof(Index) + hidden_next_.capacity() * sizeof(Index) +
-                   hidden_head_.size() * (sizeof(Index) * 2 + 16) +
+                   hidden_head_.memory_bytes() +
                    pending_.capacity() * sizeof(Index);
   return s;
 }

@@ -192,16 +192,16 @@ void Triangulation3::remove(Index v) {
   if (state == VertexState::hidden) {
     // Unlink v from the hidden list of its cell; nothing else changes.
     const Index c = vertex_cell_[v];
-    auto it = hidden_head_.find(c);
-    TESSERA_ASSERT(it != hidden_head_.end());
-    if (it->second == v) {
-      it->second = hidden_next_[v];
-      if (it->second == NONE) {
-        hidden_head_.erase(it);
+    Index* const head = hidden_head_.find(c);
+    TESSERA_ASSERT(head != nullptr);
+    if (*head == v) {
+      *head = hidden_next_[v];
+      if (*head == NONE) {
+        hidden_head_.erase(c);
         cell_mark_[c] &= std::uint8_t(~MARK_HIDDEN);
       }
     } else {
-      Index h = it->second;
+      Index h = *head;
       while (hidden_next_[h] != v) h = hidden_next_[h];
       hidden_next_[h] = hidden_next_[v];
     }
@@ -286,7 +286,7 @@ void Triangulation3::remove(Index v) {
   if (is_regular())
     for (const Index c : s.star) {
       if (!(cell_mark_[c] & MARK_HIDDEN)) continue;
-      for (Index h = hidden_head_.find(c)->second; h != NONE; h = hidden_next_[h]) {
+      for (Index h = *hidden_head_.find(c); h != NONE; h = hidden_next_[h]) {
         s.hidden.push_back(h);
         s.to_aux.insert(h, Index(s.to_big.size()));
         s.to_big.push_back(h);

@@ -4,7 +4,6 @@
 // Layout and orientation: delaunay/anatomy.h. The search of the region:
 // triangulation3_conflict.cpp.
 #include <algorithm>
-#include <bit>
 #include <cstdint>
 #include <cstring>
 
@@ -55,7 +54,7 @@ void Triangulation3::star_conflict_region_(Index v) {
   // u is a boundary vertex iff its slot r satisfies r < 3nf and occ[r] == u (used by (2)).
   const std::size_t nocc = 3 * nf + (regular ? 4 * nc : 0);  // (2) appends to the list
   if (vertex_tag_.size() < points_.size() + 2) vertex_tag_.resize(points_.size() + 2, NONE);
-  if (tagged_.size() < nocc + 6 * nf) tagged_.resize(nocc + 6 * nf);
+  if (tagged_.size() < nocc + 6 * nf + 1) tagged_.resize(nocc + 6 * nf + 1);  // (+1: see (2))
   Index* const vt = vertex_tag_.data();
   Index* const occ = tagged_.data();     // [0, 3nf): vertex of occurrence o; then (2)'s list
   Index* const cid = occ + nocc;         // 3nf: local id given at first occurrence o
@@ -84,31 +83,38 @@ void Triangulation3::star_conflict_region_(Index v) {
   // (2) Regular: vertices of the region that are not on its boundary disappear: they become
   // hidden (listed once: appended to occ with their slot pointing there). Hidden points of
   // destroyed cells are re-attached after the star.
-  // Vertex k of a conflict cell lies on each of the cell's facets but facet k: a cell with two
-  // boundary facets has all its vertices on the boundary, a cell with one (facet k) all but
-  // vertex k; only the others are looked up (in the same order as a test of every vertex).
+  // Vertex k of a conflict cell lies on each of the cell's facets but facet k: it is on the
+  // boundary if the cell has a boundary facet other than k; only the others are candidates (all
+  // four of a cell without boundary facet, the opposite one of a cell with one), in the order of
+  // a test of every vertex. Every vertex is looked up, and only the (rare) hidden one branches:
+  // which vertices are candidates and whether one is listed already depend on the cavity, and
+  // those branches were a fifth of a regular star's time. (Storing every slot back, hidden or
+  // not, to drop that branch too, was 14% slower overall: store-to-load forwarding chains.)
   newly_hidden_.clear();
   if (regular) {
     std::size_t n = 3 * nf;
-    auto check = [&](Index u) {
-      if (u == v || u == INFINITE_VERTEX) return;
-      const Index r = vt[slot(u)];
-      if (r < n && occ[r] == u) return;  // on the boundary, or listed already
-      vt[slot(u)] = Index(n);
-      occ[n++] = u;
-      newly_hidden_.push_back(u);
-    };
+    const Index* const cvx = cell_vertex_.data();
+    const std::uint8_t* const cmk = cell_mark_.data();
     for (const Index c : conflict_cells_) {
-      const std::uint8_t mark = cell_mark_[c];
+      const std::uint8_t mark = cmk[c];
       const unsigned m = unsigned(mark) / MARK_BOUNDARY;
-      const Index* cv = &cell_vertex_[4 * c];
-      if (m == 0) {
-        for (int k = 0; k < 4; ++k) check(cv[k]);
-      } else if ((m & (m - 1)) == 0) {
-        check(cv[std::countr_zero(m)]);  // one boundary facet: its opposite vertex
-      }  // two or more boundary facets: every vertex is on one
+      const Index* const cv = cvx + 4 * c;
+#pragma GCC unroll 4
+      for (unsigned k = 0; k < 4; ++k) {
+        const Index u = cv[k];
+        const Index r = vt[slot(u)];
+        // listed (on the boundary, or hidden already): occ[r] == u for r < n (n <= nocc, and
+        // tagged_ has more than nocc entries: occ[n] is readable)
+        const bool listed = (r < n) & (occ[std::min<std::size_t>(r, n)] == u);
+        const bool hide = ((m & ~(1u << k)) == 0) & !listed & (u != v) & (u != INFINITE_VERTEX);
+        if (hide) [[unlikely]] {
+          vt[slot(u)] = Index(n);
+          occ[n++] = u;
+        }
+      }
       if (mark & MARK_HIDDEN) detach_hidden_(c);  // (touches neither the tags nor the list)
     }
+    newly_hidden_.assign(occ + 3 * nf, occ + n);
   }
 
   // (3) The destroyed cells are intact (and stay so until (6)).
@@ -275,26 +281,26 @@ void Triangulation3::attach_hidden_(Index v, Index hint) {
   TESSERA_ASSERT_MSG(loc.type != LocateType::outside_hull && loc.type != LocateType::no_cells,
                      "Triangulation3: a hidden point outside the convex hull");
   const Index c = loc.cell;
-  auto [it, fresh] = hidden_head_.try_emplace(c, v);
-  hidden_next_[v] = fresh ? NONE : it->second;
-  it->second = v;
+  const auto [head, fresh] = hidden_head_.try_emplace(c, v);
+  hidden_next_[v] = fresh ? NONE : *head;
+  *head = v;
   cell_mark_[c] |= MARK_HIDDEN;
   vertex_cell_[v] = c;
 }
 
 void Triangulation3::detach_hidden_(Index c) {
-  auto it = hidden_head_.find(c);
-  TESSERA_ASSERT(it != hidden_head_.end());
-  for (Index h = it->second; h != NONE; h = hidden_next_[h]) orphan_hidden_.push_back(h);
-  hidden_head_.erase(it);
+  const Index* const head = hidden_head_.find(c);
+  TESSERA_ASSERT(head != nullptr);
+  for (Index h = *head; h != NONE; h = hidden_next_[h]) orphan_hidden_.push_back(h);
+  hidden_head_.erase(c);
   cell_mark_[c] &= std::uint8_t(~MARK_HIDDEN);
 }
 
 void Triangulation3::hidden_points_of_cell(Index c, std::vector<Index>& out) const {
   out.clear();
-  const auto it = hidden_head_.find(c);
-  if (it == hidden_head_.end()) return;
-  for (Index h = it->second; h != NONE; h = hidden_next_[h]) out.push_back(h);
+  const Index* const head = hidden_head_.find(c);
+  if (head == nullptr) return;
+  for (Index h = *head; h != NONE; h = hidden_next_[h]) out.push_back(h);
 }
 
 void Triangulation3::rebuild_vertex_cells_() {

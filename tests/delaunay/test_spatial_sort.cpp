@@ -127,3 +127,26 @@ TEST_CASE("spatial_sort: BRIO rounds start with a random sample of the whole box
   CHECK(spatial_sort(std::span<const Point3>(pts)) !=
         spatial_sort(std::span<const Point3>(pts), other));
 }
+
+TEST_CASE("spatial_sort: caller's scratch memory gives the same order, too small is ignored") {
+  std::mt19937_64 rng(13);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (const std::size_t n : {std::size_t(3000), std::size_t(50000)}) {  // std::sort / radix
+    CAPTURE(n);
+    std::vector<Point3> pts(n);
+    for (auto& p : pts) p = {u(rng), u(rng), u(rng)};
+    const auto plain = spatial_sort(std::span<const Point3>(pts));
+    std::vector<unsigned char> mem(spatial_sort_scratch_bytes(n) + 7, 0xAB);
+    SpatialSortOptions o;
+    o.scratch = mem.data() + 7;  // unaligned on purpose
+    o.scratch_bytes = mem.size() - 7;
+    CHECK(spatial_sort(std::span<const Point3>(pts), o) == plain);
+    // used: at least the keys (8 bytes per point, hardly any byte of them 0xAB) were written
+    CHECK(mem.size() - std::size_t(std::count(mem.begin(), mem.end(), 0xAB)) > 7 * n);
+    std::vector<unsigned char> small(spatial_sort_scratch_bytes(n) / 2, 0xCD);
+    o.scratch = small.data();
+    o.scratch_bytes = small.size();
+    CHECK(spatial_sort(std::span<const Point3>(pts), o) == plain);
+    CHECK(std::all_of(small.begin(), small.end(), [](unsigned char c) { return c == 0xCD; }));
+  }
+}

@@ -34,7 +34,17 @@ struct SpatialSortOptions {
   bool brio = true;           ///< false: one Hilbert-sorted round, no shuffle
   double round_ratio = 0.25;  ///< fraction of a range that goes to the earlier rounds
   std::size_t min_round = 256;  ///< ranges smaller than this are one round
+  /// Optional memory for the sort's temporary arrays (keys, rounds, radix buffers: at most
+  /// spatial_sort_scratch_bytes() bytes), used instead of fresh allocations when it is that
+  /// large: e.g. the reserved, still unused capacity of an array the caller fills next, which
+  /// then finds those pages resident (no second page fault and zeroing). Its content is garbage
+  /// afterwards. Null: the sort allocates (and frees) its own.
+  void* scratch = nullptr;
+  std::size_t scratch_bytes = 0;  ///< size of `scratch`
 };
+
+/// Bytes of SpatialSortOptions::scratch that spatial_sort() of n points (any dimension) may use.
+std::size_t spatial_sort_scratch_bytes(std::size_t n);
 
 /// Hilbert index of grid cell `q` (D coordinates, each < 2^bits) on the D-dimensional Hilbert
 /// curve of order `bits`. Precondition: D * bits <= 64.

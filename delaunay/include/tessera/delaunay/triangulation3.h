@@ -35,6 +35,7 @@
 
 #include "tessera/delaunay/anatomy.h"
 #include "tessera/delaunay/huge_page_allocator.h"
+#include "tessera/delaunay/index_map.h"
 #include "tessera/kernel/sign.h"
 #include "tessera/kernel/point.h"
 
@@ -332,7 +333,7 @@ class Triangulation3 {
   std::vector<Index> free_cells_;     ///< free cell ids (a stack)
 
   /// Hidden points (regular): cell -> first hidden vertex; hidden_next_[v] chains the others.
-  std::unordered_map<Index, Index> hidden_head_;
+  detail::IndexMap hidden_head_;
   detail::HugePageVector<Index> hidden_next_;  ///< per vertex slot (regular only)
 
   std::vector<Index> pending_;        ///< vertex ids waiting for the first tetrahedron
