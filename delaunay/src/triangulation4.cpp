@@ -85,8 +85,9 @@ void Triangulation4::check_input(std::span<const Point4> points,
     if (!std::isfinite(weights[i]))
       throw InvalidInput("Triangulation4::insert: weight " + std::to_string(i) +
                          " is NaN or infinite");
-  if (pts_.size() + points.size() >= std::size_t(INFINITE_VERTEX4))
-    throw InvalidInput("Triangulation4::insert: too many points for 32-bit vertex indices");
+  // Vertex numbers are below 2^31: the conflict search reads them as signed 32-bit numbers.
+  if (pts_.size() + points.size() >= std::size_t(0x7fffffffu))
+    throw InvalidInput("Triangulation4::insert: too many points for 31-bit vertex indices");
 }
 
 Index Triangulation4::append_vertex(const Point4& p, double w, Index ext) {
@@ -279,8 +280,18 @@ void Triangulation4::insert(std::span<const Point4> points, std::span<const doub
     order.resize(n);
     for (std::size_t i = 0; i < n; ++i) order[i] = Index(i);
   }
-  for (const Index i : order)
+  // The input is read in that order, i.e. at random places: requested a few points ahead.
+  constexpr std::size_t kLead = 16;
+  for (std::size_t r = 0; r < n; ++r) {
+    if (r + kLead < n) {
+      const Index ahead = order[r + kLead];
+      __builtin_prefetch(&points[ahead]);
+      __builtin_prefetch(&int_of_[base + ahead], 1);
+      if (!weights.empty()) __builtin_prefetch(&weights[ahead]);
+    }
+    const Index i = order[r];
     append_vertex(points[i], weights.empty() ? 0.0 : weights[i], Index(base + i));
+  }
 
   if (!built_) {
     std::vector<bool> in_basis(n, false);
@@ -302,8 +313,8 @@ Index Triangulation4::insert(const Point4& p, double weight, Index hint_cell) {
     throw InvalidInput("Triangulation4::insert: point has a NaN or infinite coordinate");
   if (!std::isfinite(weight))
     throw InvalidInput("Triangulation4::insert: weight is NaN or infinite");
-  if (pts_.size() + 1 >= std::size_t(INFINITE_VERTEX4))
-    throw InvalidInput("Triangulation4::insert: too many points for 32-bit vertex indices");
+  if (pts_.size() + 1 >= std::size_t(0x7fffffffu))
+    throw InvalidInput("Triangulation4::insert: too many points for 31-bit vertex indices");
   const Index ext = Index(pts_.size());
   const Index u = append_vertex(p, options_.weighted ? weight : 0.0, ext);
   if (built_) {

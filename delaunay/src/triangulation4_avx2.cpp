@@ -20,15 +20,18 @@ namespace {
 struct V4 {
   static constexpr int K = 2;
   __m256d v;
-  static V4 load(const double* const p[2]) {
-    return {_mm256_loadu2_m128d(p[1], p[0])};  // (p0[0], p0[1] | p1[0], p1[1])
+  static void rows(const double* const p[2], V4& xy, V4& zt) {
+    xy = {_mm256_loadu2_m128d(p[1], p[0])};      // (p0[0], p0[1] | p1[0], p1[1])
+    zt = {_mm256_loadu2_m128d(p[1] + 2, p[0] + 2)};  // (p0[2], p0[3] | p1[2], p1[3])
   }
   static V4 dup(const double* p) {
     const __m128d x = _mm_loadu_pd(p);
     return {_mm256_set_m128d(x, x)};
   }
-  static V4 pairs(const double* a, const double* b) {
-    return {_mm256_set_pd(b[1], a[1], b[0], a[0])};
+  static V4 pairs(const double* const a[2], const double* const b[2]) {
+    const __m128d l0 = _mm_loadh_pd(_mm_load_sd(a[0]), b[0]);
+    const __m128d l1 = _mm_loadh_pd(_mm_load_sd(a[1]), b[1]);
+    return {_mm256_set_m128d(l1, l0)};
   }
   static V4 pairs1(double a) { return {_mm256_set1_pd(a)}; }
   static V4 lo(V4 a, V4 b) { return {_mm256_unpacklo_pd(a.v, b.v)}; }

@@ -2,8 +2,9 @@
 /// \file
 /// Triangulation4's batched conflict determinants (triangulation4_lanes.h) with AVX-512 (F +
 /// DQ): four cells per 512-bit operation, one per 128-bit lane. Built with -mavx512f -mavx512dq
-/// -mno-fma (delaunay/CMakeLists.txt) and called only when the CPU has both; every operation
-/// below acts on each 128-bit lane on its own (vunpcklpd, vunpckhpd and vpermilpd are in-lane;
+/// -mno-fma (delaunay/CMakeLists.txt) and called only when the CPU has both; every arithmetic
+/// operation below acts on each 128-bit lane on its own (the loads place whole points and
+/// regroup them by 128-bit halves, vshuff64x2; vunpcklpd, vunpckhpd and vpermilpd are in-lane;
 /// there is no 512-bit vhaddpd, so hadd(a, b) is unpacklo(a, b) + unpackhi(a, b), which per lane
 /// is (a0 + a1, b0 + b1), the same two IEEE sums), so each lane runs the kernel's SSE2 sequence.
 /// Nothing here is inline code shared with other files (the vector type has internal linkage;
@@ -25,13 +26,21 @@ namespace {
 struct V8 {
   static constexpr int K = 4;
   __m512d v;
-  static V8 load(const double* const p[4]) {
-    const __m256d a = _mm256_loadu2_m128d(p[1], p[0]), b = _mm256_loadu2_m128d(p[3], p[2]);
-    return {_mm512_insertf64x4(_mm512_castpd256_pd512(a), b, 1)};
+  static void rows(const double* const p[4], V8& xy, V8& zt) {
+    // Whole points: a = (p0 | p1), b = (p2 | p3), then the 128-bit halves regrouped.
+    const __m512d a = _mm512_insertf64x4(_mm512_castpd256_pd512(_mm256_loadu_pd(p[0])),
+                                         _mm256_loadu_pd(p[1]), 1);
+    const __m512d b = _mm512_insertf64x4(_mm512_castpd256_pd512(_mm256_loadu_pd(p[2])),
+                                         _mm256_loadu_pd(p[3]), 1);
+    xy = {_mm512_shuffle_f64x2(a, b, 0x88)};  // (p0[0..1], p1[0..1], p2[0..1], p3[0..1])
+    zt = {_mm512_shuffle_f64x2(a, b, 0xDD)};  // (p0[2..3], p1[2..3], p2[2..3], p3[2..3])
   }
   static V8 dup(const double* p) { return {_mm512_broadcast_f64x2(_mm_loadu_pd(p))}; }
-  static V8 pairs(const double* a, const double* b) {
-    return {_mm512_set_pd(b[3], a[3], b[2], a[2], b[1], a[1], b[0], a[0])};
+  static V8 pairs(const double* const a[4], const double* const b[4]) {
+    __m128d l[4];
+    for (int k = 0; k < 4; ++k) l[k] = _mm_loadh_pd(_mm_load_sd(a[k]), b[k]);
+    const __m256d lo = _mm256_set_m128d(l[1], l[0]), hi = _mm256_set_m128d(l[3], l[2]);
+    return {_mm512_insertf64x4(_mm512_castpd256_pd512(lo), hi, 1)};
   }
   static V8 pairs1(double a) { return {_mm512_set1_pd(a)}; }
   static V8 lo(V8 a, V8 b) { return {_mm512_unpacklo_pd(a.v, b.v)}; }

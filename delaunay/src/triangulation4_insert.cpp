@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <type_traits>
 
 #include "tessera/common/error.h"
 #include "tessera/delaunay/triangulation4.h"
@@ -23,13 +24,6 @@
 namespace tessera::delaunay {
 
 namespace {
-
-/// The neighbours of queue entries up to this far ahead of the current one are prefetched: a
-/// just-queued cell's own neighbour links may still be in flight, reading them at once stalls.
-constexpr std::size_t kLinkLead = 16;
-/// Entries of the ring of decoded neighbour lists (a power of two > kLinkLead).
-constexpr std::size_t kRing = 32;
-static_assert((kRing & (kRing - 1)) == 0 && kRing > kLinkLead, "kRing: power of two > lead");
 
 /// Marks of the conflict search, kept in the cell itself (no line of a separate array to wait
 /// for): the top bit of neighbour slot 0 says the cell was seen (queued for its test or tested),
@@ -138,8 +132,8 @@ void Triangulation4::find_conflicts(Index c0, Index v) {
   // Every cell next to the region is tested once, as before. The arrays are
   // raw buffers, kept with room for the worst case of each step, and the in/out answers advance
   // counts without a branch of their own. The loop waits on the neighbours' vertex and mark slots
-  // (and their points): the neighbours of the cells queued next are requested a few entries
-  // ahead of their turn.
+  // (and their points): the neighbours of a cell are decoded and requested as soon as it is
+  // queued, well before its turn.
   static const detail::SphereDets4 sphere_dets = detail::pick_sphere_dets4();
   static const detail::PowerDets4 power_dets = detail::pick_power_dets4();
   // The order in which cells are queued and boundary facets found does not depend on kBatch (the
@@ -167,33 +161,40 @@ void Triangulation4::find_conflicts(Index c0, Index v) {
   cells[10 * std::size_t(c0) + 5] |= kMarkBit;
   cells[10 * std::size_t(c0) + 6] |= kMarkBit;
   Index pn[kBatch + 4], pfc[kBatch + 4];  // pending cells and the facets they were seen through
-  Index nring[5 * kRing];  // neighbours of queue entry k at 5 (k mod kRing), decoded ahead
   double det[kBatch + 4];
-  std::size_t nq = 1, nbf = 0, nd = 0, pf = 0, i = 0;
+  // The neighbours of queue entry k, decoded (and requested) as soon as it is queued: at
+  // neighbours_[5 k + f].
+  auto decode = [&](const Index* cq, Index* nbr, std::size_t from, std::size_t to) {
+    for (std::size_t k = from; k < to; ++k) {
+      const Index* pv = cells + 10 * std::size_t(cq[k]);
+      for (int f = 0; f < 5; ++f) {
+        // The marks are in slots 0 and 1 only.
+        const std::size_t n = facet_cell4(f < 2 ? pv[5 + f] & kRefMask : pv[5 + f]);
+        nbr[5 * k + std::size_t(f)] = Index(n);
+        __builtin_prefetch(cells + 10 * n);
+        __builtin_prefetch(cells + 10 * n + 9);
+      }
+    }
+  };
+  room(neighbours_, 5 * (kBatch + 8));
+  decode(conflict_.data(), neighbours_.data(), 0, 1);
+  std::size_t nq = 1, nbf = 0, nd = 0, i = 0;
   for (;;) {
     // Room for this round: at most 5 facets per queued cell, the queue grows by < kBatch + 4.
     room(conflict_, nq + kBatch + 8);
+    room(neighbours_, 5 * (nq + kBatch + 8));
     room(boundary_, nbf + kBatch + 8);
-    room(deferred_, nd + 5 * (nq - i) + 8);
+    room(deferred_, 2 * (nd + 5 * (nq - i) + 8));
     Index* const cq = conflict_.data();
+    Index* const nbr = neighbours_.data();
     Index* const bq = boundary_.data();
     Index* const dq = deferred_.data();
     std::size_t np = 0;
     for (; i < nq && np < kBatch; ++i) {
-      for (; pf < nq && pf <= i + kLinkLead; ++pf) {
-        const Index* pv = cells + 10 * std::size_t(cq[pf]);
-        Index* ring = nring + 5 * (pf & (kRing - 1));
-        for (int f = 0; f < 5; ++f) {
-          const std::size_t n = facet_cell4(pv[5 + f] & kRefMask);
-          ring[f] = Index(n);
-          __builtin_prefetch(cells + 10 * n);
-          __builtin_prefetch(cells + 10 * n + 9);
-        }
-      }
       // No branch: unseen neighbours become pending (seen); the facets towards cells seen but
       // not (yet) in conflict wait for the end (the five neighbours of a cell are distinct).
       const Index c = cq[i];
-      const Index* ring = nring + 5 * (i & (kRing - 1));
+      const Index* ring = nbr + 5 * i;
       for (int f = 0; f < 5; ++f) {
         Index* const nv = cells + 10 * std::size_t(ring[f]);
         const Index s0 = nv[5];
@@ -202,7 +203,8 @@ void Triangulation4::find_conflicts(Index c0, Index v) {
         pn[np] = ring[f];
         pfc[np] = e;
         np += seen ^ 1;
-        dq[nd] = e;
+        dq[2 * nd] = e;
+        dq[2 * nd + 1] = ring[f];
         nd += seen & (conflict ^ 1);
         nv[5] = s0 | kMarkBit;
       }
@@ -215,6 +217,7 @@ void Triangulation4::find_conflicts(Index c0, Index v) {
     } else {
       for (std::size_t t = 0; t < np; ++t) det[t] = __builtin_nan("");
     }
+    const std::size_t nq0 = nq;
     for (std::size_t t = 0; t < np; ++t) {
       const Index n = pn[t];
       // Static stage first (triangulation4_filters.h); in_conflict() (the kernel's predicate,
@@ -236,6 +239,7 @@ void Triangulation4::find_conflicts(Index c0, Index v) {
       nq += std::size_t(conflict);
       nbf += std::size_t(!conflict);
     }
+    decode(cq, nbr, nq0, nq);
     tested += np;
   }
   // The facets towards cells that were outside or pending when seen: boundary facets iff outside.
@@ -243,9 +247,7 @@ void Triangulation4::find_conflicts(Index c0, Index v) {
   Index* const bq = boundary_.data();
   const Index* const dq = deferred_.data();
   for (std::size_t t = 0; t < nd; ++t) {
-    const Index e = dq[t];
-    const Index n =
-        facet_cell4(cells[10 * std::size_t(facet_cell4(e)) + 5 + facet_index4(e)] & kRefMask);
+    const Index e = dq[2 * t], n = dq[2 * t + 1];
     bq[nbf] = e;
     nbf += std::size_t(cells[10 * std::size_t(n) + 6] >> 31) ^ 1u;
   }
@@ -298,41 +300,48 @@ Index Triangulation4::star_conflicts(Index v) {
   const Index* const bq = boundary_.data();
   const Index* const ids = created_.data();
   std::size_t ninf = 0;
-  for (std::size_t i = 0; i < nb; ++i) {
-    const Index nc = ids[i];
-    const Index c = facet_cell4(bq[i]);
-    const int f = facet_index4(bq[i]);
-    Index* p = cells + 10 * std::size_t(nc);
-    const Index* cv = cells + 10 * std::size_t(c);
-    std::memcpy(p, cv, 5 * sizeof(Index));
-    p[f] = v;
-    const Index outer = cv[5 + f] & kRefMask;
-    p[5 + f] = outer;
-    // Every cell tested outside is behind some boundary facet: its seen mark is cleared here.
-    Index* const ov = cells + 10 * std::size_t(facet_cell4(outer));
-    ov[5] &= kRefMask;
-    ov[5 + facet_index4(outer)] = encode_facet4(nc, f);
-    fac[i] = Index(f);
-    const int* o4 = detail::kOthers[f];
-    Index any = 0;  // OR of the four: the infinite vertex is the only number >= 2^31 in all
-                    // but gigantic triangulations
-    for (int r = 0; r < 4; ++r) {
-      const Index u = cv[o4[r]];
-      any |= u;
-      const std::size_t t = Index(u + 2);
-      Index l = vt[t] - tb;
-      if (l >= nl) [[unlikely]] {
-        l = nl++;
-        vt[t] = tb + l;
-        if (u == INFINITE_VERTEX4) infinite_cell_ = nc;
-        else vcell[u] = nc;
+  // Without an infinite conflict cell no new cell has the infinite vertex: that loop does not
+  // look for it.
+  auto build = [&](auto with_infinite) {
+    for (std::size_t i = 0; i < nb; ++i) {
+      const Index nc = ids[i];
+      const Index c = facet_cell4(bq[i]);
+      const int f = facet_index4(bq[i]);
+      Index* p = cells + 10 * std::size_t(nc);
+      const Index* cv = cells + 10 * std::size_t(c);
+      std::memcpy(p, cv, 5 * sizeof(Index));
+      p[f] = v;
+      const Index outer = cv[5 + f] & kRefMask;
+      p[5 + f] = outer;
+      // Every cell tested outside is behind some boundary facet: its seen mark is cleared here.
+      Index* const ov = cells + 10 * std::size_t(facet_cell4(outer));
+      ov[5] &= kRefMask;
+      ov[5 + facet_index4(outer)] = encode_facet4(nc, f);
+      fac[i] = Index(f);
+      const int* o4 = detail::kOthers[f];
+      [[maybe_unused]] Index any = 0;  // OR of the four: the infinite vertex is the only
+                                       // number >= 2^31
+      for (int r = 0; r < 4; ++r) {
+        const Index u = cv[o4[r]];
+        if constexpr (decltype(with_infinite)::value) any |= u;
+        const std::size_t t = Index(u + 2);
+        Index l = vt[t] - tb;
+        if (l >= nl) [[unlikely]] {
+          l = nl++;
+          vt[t] = tb + l;
+          if (decltype(with_infinite)::value && u == INFINITE_VERTEX4) infinite_cell_ = nc;
+          else vcell[u] = nc;
+        }
+        lid[std::size_t(r) * stride + i] = l;
       }
-      lid[std::size_t(r) * stride + i] = l;
+      if constexpr (decltype(with_infinite)::value)
+        if (any >> 31) [[unlikely]]  // the new cell's vertices are these four and v
+          ninf += (p[o4[0]] == INFINITE_VERTEX4) | (p[o4[1]] == INFINITE_VERTEX4) |
+                  (p[o4[2]] == INFINITE_VERTEX4) | (p[o4[3]] == INFINITE_VERTEX4);
     }
-    if (any >> 31) [[unlikely]]  // the new cell's vertices are these four and v
-      ninf += (p[o4[0]] == INFINITE_VERTEX4) | (p[o4[1]] == INFINITE_VERTEX4) |
-              (p[o4[2]] == INFINITE_VERTEX4) | (p[o4[3]] == INFINITE_VERTEX4);
-  }
+  };
+  if (num_conflict_infinite_ != 0) build(std::true_type{});
+  else build(std::false_type{});
   tag_base_ = tb + nl;
   vertex_cell_[v] = created_[0];
   num_infinite_cells_ += ninf;

@@ -17,11 +17,10 @@ void sphere4_dets_sse2(const Index* cells, const double* pts, const Index* ns, s
   const Point4* const p = reinterpret_cast<const Point4*>(pts);
   const Point4& qp = *reinterpret_cast<const Point4*>(q);
   for (std::size_t j = 0; j < k; ++j) {
-    Index id[5];
-    const bool bad = lanes::cell_ids(cells, ns[j], id);
-    const double d = kernel::filter::insphere4_value(p[id[0]], p[id[1]], p[id[2]], p[id[3]],
-                                                     p[id[4]], qp).det;
-    det[j] = bad ? __builtin_nan("") : d;
+    std::ptrdiff_t id[5];
+    lanes::cell_ids(cells, ns[j], id);
+    det[j] = kernel::filter::insphere4_value(p[id[0]], p[id[1]], p[id[2]], p[id[3]], p[id[4]], qp)
+                 .det;
   }
 }
 
@@ -30,13 +29,11 @@ void power4_dets_sse2(const Index* cells, const double* pts, const double* wts, 
   const Point4* const p = reinterpret_cast<const Point4*>(pts);
   const WeightedPoint4 qw{*reinterpret_cast<const Point4*>(q), wq};
   for (std::size_t j = 0; j < k; ++j) {
-    Index id[5];
-    const bool bad = lanes::cell_ids(cells, ns[j], id);
-    auto w = [&](Index u) { return WeightedPoint4{p[u], wts[u]}; };
-    const double d =
-        kernel::filter::power_test4_value(w(id[0]), w(id[1]), w(id[2]), w(id[3]), w(id[4]), qw)
-            .det;
-    det[j] = bad ? __builtin_nan("") : d;
+    std::ptrdiff_t id[5];
+    lanes::cell_ids(cells, ns[j], id);
+    auto w = [&](std::ptrdiff_t u) { return WeightedPoint4{p[u], wts[u]}; };
+    det[j] = kernel::filter::power_test4_value(w(id[0]), w(id[1]), w(id[2]), w(id[3]), w(id[4]), qw)
+                 .det;
   }
 }
 

@@ -29,10 +29,11 @@
 namespace tessera::delaunay::detail {
 
 /// det[j] = kernel::filter::insphere4_value(p0..p4, q).det (bit for bit) for the five points of
-/// cell ns[j] (cells: 10 entries per cell, the five vertex numbers first), j < k; NaN when a
-/// vertex number is >= 2^31 (the infinite vertex): the caller then runs the full predicate.
-/// Points as 4 doubles each (pts: the Point4 array, q: the query's coordinates), so that the wide
-/// evaluators use no C++ library code at all.
+/// cell ns[j] (cells: 10 entries per cell, the five vertex numbers first), j < k. Vertex
+/// numbers are read as signed 32-bit numbers: pts[-8..-1] (and wts[-2], wts[-1]) must be NaN,
+/// the entries of the infinite vertex (-2), so that its cells get NaN and the caller runs the
+/// full predicate. Points as 4 doubles each (pts: the Point4 array, q: the query's
+/// coordinates), so that the wide evaluators use no C++ library code at all.
 using SphereDets4 = void (*)(const Index* cells, const double* pts, const Index* ns, std::size_t k,
                              const double* q, double* det);
 /// As SphereDets4 for power_test4_value (weights wts, query weight wq).
@@ -81,8 +82,10 @@ namespace lanes {
 namespace {
 
 /// The kernel's insphere4 / power_test4 determinant, V::K cells at a time. V provides: K (cells
-/// per vector), load(const double* const p[K]) (the K pairs p[k][0..1], one per 128-bit lane),
-/// dup(const double* p) (the pair p[0..1] in every lane), pairs(a, b) (lane k = (a[k], b[k])),
+/// per vector), rows(const double* const p[K], V& xy, V& zt) (the K pairs p[k][0..1] and the K
+/// pairs p[k][2..3], one per 128-bit lane),
+/// dup(const double* p) (the pair p[0..1] in every lane), pairs(a, b) (pointers a[K], b[K]:
+/// lane k = (*a[k], *b[k])), pairs1(x) (x everywhere),
 /// the lane-wise + - *, lo / hi unpacks and hadd (per 128-bit lane: (a0, b0), (a1, b1),
 /// (a0 + a1, b0 + b1)), and store_lo(V, double* out) (out[k] = element 0 of lane k).
 /// Rows: xy[i], zt[i] translated (x, y) and (z, t) pairs of the five points; l02, l13, l4 the
@@ -112,15 +115,12 @@ inline V det5_lift(const V* xy, const V* zt, V l02, V l13, V l4) {
   return V::hadd(t, t) + l4 * d4;
 }
 
-/// Vertex numbers of cell n with the infinite vertex (any number >= 2^31) replaced by 0, and
-/// whether there was one.
-inline bool cell_ids(const Index* cells, Index n, Index id[5]) {
+/// Vertex numbers of cell n as signed numbers: the infinite vertex (INFINITE_VERTEX4) is -2,
+/// whose point and weight are NaN (Triangulation4's SentinelArray), so the determinant of a cell
+/// with it is NaN without a test.
+inline void cell_ids(const Index* cells, Index n, std::ptrdiff_t id[5]) {
   const Index* cv = cells + 10 * std::size_t(n);
-  const Index any = cv[0] | cv[1] | cv[2] | cv[3] | cv[4];
-  const bool bad = (any >> 31) != 0;
-  const Index keep = bad ? 0u : ~0u;
-  for (int i = 0; i < 5; ++i) id[i] = cv[i] & keep;
-  return bad;
+  for (int i = 0; i < 5; ++i) id[i] = std::int32_t(cv[i]);
 }
 
 /// The translated rows and lifts of V::K cells (the kernel's insphere4_value / power_test4_value
@@ -129,40 +129,46 @@ template <class V, bool W>
 inline void dets_group(const Index* cells, const double* pts, const double* wts, const Index* ns,
                        const double* q, double wq, double* out) {
   constexpr int K = V::K;
-  Index id[K][5];
-  bool bad[K];
-  for (int k = 0; k < K; ++k) bad[k] = cell_ids(cells, ns[k], id[k]);
+  std::ptrdiff_t id[K][5];
+  for (int k = 0; k < K; ++k) cell_ids(cells, ns[k], id[k]);
+  // The weight terms first, while the vertex numbers are fresh (fewer live registers).
+  V w02{}, w13{}, w44{};
+  if constexpr (W) {
+    const double* w0[K];
+    const double* w1[K];
+    const double* w2[K];
+    const double* w3[K];
+    const double* w4[K];
+    for (int k = 0; k < K; ++k) {
+      w0[k] = wts + id[k][0];
+      w1[k] = wts + id[k][1];
+      w2[k] = wts + id[k][2];
+      w3[k] = wts + id[k][3];
+      w4[k] = wts + id[k][4];
+    }
+    const V wf = V::pairs1(wq);
+    w02 = V::pairs(w0, w2) - wf;  // w_i - w_q
+    w13 = V::pairs(w1, w3) - wf;
+    w44 = V::pairs(w4, w4) - wf;
+  }
   const V qxy = V::dup(q), qzt = V::dup(q + 2);
   V xy[5], zt[5], s[5];
   for (int i = 0; i < 5; ++i) {
     const double* pa[K];
-    const double* pb[K];
-    for (int k = 0; k < K; ++k) {
-      pa[k] = pts + 4 * std::size_t(id[k][i]);
-      pb[k] = pa[k] + 2;
-    }
-    xy[i] = V::load(pa) - qxy;
-    zt[i] = V::load(pb) - qzt;
+    for (int k = 0; k < K; ++k) pa[k] = pts + 4 * id[k][i];
+    V a, b;
+    V::rows(pa, a, b);
+    xy[i] = a - qxy;
+    zt[i] = b - qzt;
     s[i] = xy[i] * xy[i] + zt[i] * zt[i];  // (x^2 + z^2, y^2 + t^2)
   }
   V l02 = V::hadd(s[0], s[2]), l13 = V::hadd(s[1], s[3]), l4 = V::hadd(s[4], s[4]);
   if constexpr (W) {
-    double w0[K], w1[K], w2[K], w3[K], w4[K];
-    for (int k = 0; k < K; ++k) {
-      w0[k] = wts[id[k][0]];
-      w1[k] = wts[id[k][1]];
-      w2[k] = wts[id[k][2]];
-      w3[k] = wts[id[k][3]];
-      w4[k] = wts[id[k][4]];
-    }
-    const V wf = V::pairs1(wq);
-    l02 = l02 - (V::pairs(w0, w2) - wf);  // lifts - (w_i - w_q)
-    l13 = l13 - (V::pairs(w1, w3) - wf);
-    l4 = l4 - (V::pairs(w4, w4) - wf);
+    l02 = l02 - w02;  // lifts - (w_i - w_q)
+    l13 = l13 - w13;
+    l4 = l4 - w44;
   }
-  double d[K];
-  V::store_lo(det5_lift(xy, zt, l02, l13, l4), d);
-  for (int k = 0; k < K; ++k) out[k] = bad[k] ? __builtin_nan("") : d[k];
+  V::store_lo(det5_lift(xy, zt, l02, l13, l4), out);
 }
 
 /// All k cells of ns, V::K at a time (the last group padded with copies of the last cell).

@@ -49,7 +49,8 @@ inline std::uint64_t next_random(std::uint64_t& s) {
 
 /// p[k]: the point of vertex cv[k], q in place of the infinite vertex; returns the infinite
 /// vertex's position in the cell, or -1.
-int cell_points(const Index* cv, const std::vector<Point4>& pts, const Point4& q, const Point4* p[5]) {
+int cell_points(const Index* cv, const detail::SentinelArray<Point4>& pts, const Point4& q,
+                const Point4* p[5]) {
   int inf = -1;
   for (int k = 0; k < 5; ++k) {
     if (cv[k] == INFINITE_VERTEX4) {
@@ -76,50 +77,49 @@ template <class Orient>
 Index Triangulation4::visibility_walk(
     const Point4& q, Index c, std::size_t limit, Orient sign,
     unsigned (*negatives)(const double* const*, const double*)) const {
-  Index from = NONE;
+  // Bit of the facet of c through which the walk entered it (none at the start): q is on c's
+  // side of it. (Two cells share at most one facet, so this is the facet towards the cell the
+  // walk came from.)
+  unsigned back = 0;
   for (std::size_t step = 0; step < limit; ++step) {
     const Index* cv = cell_ptr(c);
     const Point4* p[5];
     const int inf = cell_points(cv, pts_, q, p);
+    int f = 0;
     if (inf >= 0) {
-      if (from != NONE) return c;  // crossed a hull facet that q sees: q is (probably) beyond it
+      if (step > 0) return c;  // crossed a hull facet that q sees: q is (probably) beyond it
       if (sign(p) > 0) return c;
-      from = c;
-      c = facet_cell4(cv[5 + inf]);
-      continue;
-    }
-    const int start = int(next_random(rng_) % 5);
-    if (negatives != nullptr) {
+      f = inf;
+    } else if (negatives != nullptr) {
       // The same choice without a branch per facet: the first facet from `start` on (cyclic
-      // order) that q sees, except the one towards the cell we came from.
+      // order) that q sees, except the one we came through.
+      const int start = int(next_random(rng_) % 5);
       const double* pc[5] = {p[0]->c.data(), p[1]->c.data(), p[2]->c.data(), p[3]->c.data(),
                              p[4]->c.data()};
-      unsigned m = negatives(pc, q.c.data());
-      for (int f = 0; f < 5; ++f) m &= ~(unsigned(facet_cell4(cv[5 + f]) == from) << f);
+      const unsigned m = negatives(pc, q.c.data()) & ~back;
       if (m == 0) return c;
       const unsigned rot = ((m >> start) | (m << (5 - start))) & 31u;
-      const int f = (start + __builtin_ctz(rot)) % 5;
-      from = c;
-      c = facet_cell4(cv[5 + f]);
-      continue;
-    }
-    bool moved = false;
-    for (int i = 0; i < 5; ++i) {
-      const int f = (start + i) % 5;
-      const Index nb = facet_cell4(cv[5 + f]);
-      if (nb == from) continue;  // q is on this cell's side of the facet we crossed
-      const Point4* keep = p[f];
-      p[f] = &q;
-      const int o = sign(p);
-      p[f] = keep;
-      if (o < 0) {
-        from = c;
-        c = nb;
-        moved = true;
-        break;
+      f = (start + __builtin_ctz(rot)) % 5;
+    } else {
+      const int start = int(next_random(rng_) % 5);
+      bool moved = false;
+      for (int i = 0; i < 5; ++i) {
+        f = (start + i) % 5;
+        if ((back >> f) & 1u) continue;
+        const Point4* keep = p[f];
+        p[f] = &q;
+        const int o = sign(p);
+        p[f] = keep;
+        if (o < 0) {
+          moved = true;
+          break;
+        }
       }
+      if (!moved) return c;
     }
-    if (!moved) return c;
+    const Index ref = cv[5 + f];
+    back = 1u << facet_index4(ref);
+    c = facet_cell4(ref);
   }
   return c;
 }

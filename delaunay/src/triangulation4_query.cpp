@@ -35,7 +35,7 @@ Triangulation4Stats Triangulation4::stats() const {
   auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
   s.memory_bytes = bytes(pts_) + bytes(wts_) + bytes(vertex_cell_) + bytes(status_) +
                    bytes(ext_of_) + bytes(int_of_) + bytes(cells_) +
-                   bytes(free_cells_) + bytes(conflict_) +
+                   bytes(free_cells_) + bytes(conflict_) + bytes(neighbours_) +
                    bytes(boundary_) + bytes(created_) +
                    bytes(vertex_tag_) + bytes(glue_scratch_) + bytes(glue_ops_) +
                    bytes(glue_bucket_) + bytes(glue_count_) + bytes(glue_matrix_) +

@@ -8,6 +8,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -20,9 +21,13 @@ using delaunay::INFINITE_VERTEX4;
 
 namespace {
 
+// Points and weights start with the two NaN entries the evaluators read for the infinite vertex
+// (vertex numbers are read as signed: INFINITE_VERTEX4 is -2); vertex v is at v + 2.
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
 struct Case {
-  std::vector<Point4> pts;
-  std::vector<double> wts;
+  std::vector<Point4> pts{2, Point4{{kNaN, kNaN, kNaN, kNaN}}};
+  std::vector<double> wts{kNaN, kNaN};
   std::vector<Index> cells;  // 10 per cell
   std::vector<Index> ns;
 };
@@ -67,13 +72,15 @@ TEST_CASE("triangulation4 lanes: batched determinants equal the kernel's bit for
   for (std::uint64_t seed = 1; seed <= 20; ++seed) {
     for (std::size_t n : {1u, 2u, 3u, 7u, 8u, 13u, 33u, 36u}) {
       const Case c = make_case(seed * 31 + n, n);
-      const Point4 q = c.pts[seed % 64];
-      const double wq = c.wts[seed % 64];
-      const auto* pts4 = reinterpret_cast<const double*>(c.pts.data());
+      const Point4* p = c.pts.data() + 2;
+      const double* wts = c.wts.data() + 2;
+      const Point4 q = p[seed % 64];
+      const double wq = wts[seed % 64];
+      const auto* pts4 = reinterpret_cast<const double*>(p);
       for (std::size_t e = 0; e < sphere_all.size(); ++e) {
         std::vector<double> d(n), w(n);
         sphere_all[e](c.cells.data(), pts4, c.ns.data(), n, q.c.data(), d.data());
-        power_all[e](c.cells.data(), pts4, c.wts.data(), c.ns.data(), n, q.c.data(), wq, w.data());
+        power_all[e](c.cells.data(), pts4, wts, c.ns.data(), n, q.c.data(), wq, w.data());
         for (std::size_t j = 0; j < n; ++j) {
           const Index* cv = &c.cells[10 * j];
           bool inf = false;
@@ -83,10 +90,9 @@ TEST_CASE("triangulation4 lanes: batched determinants equal the kernel's bit for
             CHECK(std::isnan(w[j]));
             continue;
           }
-          const Point4* p = c.pts.data();
           const double ds = kernel::filter::insphere4_value(p[cv[0]], p[cv[1]], p[cv[2]], p[cv[3]],
                                                             p[cv[4]], q).det;
-          auto wp = [&](Index v) { return WeightedPoint4{p[v], c.wts[v]}; };
+          auto wp = [&](Index v) { return WeightedPoint4{p[v], wts[v]}; };
           const double dw = kernel::filter::power_test4_value(wp(cv[0]), wp(cv[1]), wp(cv[2]),
                                                               wp(cv[3]), wp(cv[4]),
                                                               WeightedPoint4{q, wq}).det;

@@ -27,6 +27,7 @@
 #include <limits>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "tessera/delaunay/anatomy4.h"
@@ -86,6 +87,50 @@ struct DualEdge4 {
   Point4 source;        ///< center of the first (finite) cell
   Point4 target;        ///< segment: center of the second cell; ray: unit outward direction
 };
+
+namespace detail {
+
+/// A growing array of T (the few std::vector members Triangulation4 uses) whose elements -2 and
+/// -1 exist and hold `sentinel`: the entries of INFINITE_VERTEX4 and NONE read as signed 32-bit
+/// numbers, so that a cell's five vertex numbers index the point array without a test (the
+/// conflict determinants of triangulation4_lanes.h get NaN for an infinite cell).
+template <class T>
+class SentinelArray {
+ public:
+  /// An empty array with its two sentinels.
+  explicit SentinelArray(const T& sentinel) : v_(2, sentinel) {}
+  SentinelArray(const SentinelArray&) = default;
+  SentinelArray& operator=(const SentinelArray&) = default;
+  /// Moves leave `other` empty, with its sentinels.
+  SentinelArray(SentinelArray&& other) : v_(std::move(other.v_)) {
+    other.v_.assign(v_.begin(), v_.begin() + 2);
+  }
+  SentinelArray& operator=(SentinelArray&& other) {
+    if (this != &other) {
+      v_ = std::move(other.v_);
+      other.v_.assign(v_.begin(), v_.begin() + 2);
+    }
+    return *this;
+  }
+  /// Number of elements (sentinels excluded).
+  std::size_t size() const { return v_.size() - 2; }
+  /// Elements allocated (sentinels included).
+  std::size_t capacity() const { return v_.capacity(); }
+  /// Room for n elements.
+  void reserve(std::size_t n) { v_.reserve(n + 2); }
+  /// Appends x.
+  void push_back(const T& x) { v_.push_back(x); }
+  /// Element i (i < size()).
+  T& operator[](std::size_t i) { return v_[i + 2]; }
+  const T& operator[](std::size_t i) const { return v_[i + 2]; }
+  /// Element 0; data()[-2] and data()[-1] are the sentinels.
+  const T* data() const { return v_.data() + 2; }
+
+ private:
+  std::vector<T> v_;
+};
+
+}  // namespace detail
 
 /// Delaunay / regular triangulation of points of R^4 closed by one infinite vertex.
 class Triangulation4 {
@@ -209,6 +254,7 @@ class Triangulation4 {
 
  private:
   static constexpr double kInf = std::numeric_limits<double>::infinity();
+  static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   // Internally vertices are numbered in insertion order (batches in BRIO + Hilbert order), so
   // that the points of nearby cells are close in memory; cells store these internal numbers.
   // int_of_ / ext_of_ translate between them and the public vertex ids.
@@ -257,8 +303,9 @@ class Triangulation4 {
 
   Triangulation4Options options_;
   // Per internal vertex number:
-  std::vector<Point4> pts_;             // point
-  std::vector<double> wts_;             // weight (weighted only)
+  // Point and weight (weighted only); elements -2 (the infinite vertex) and -1 are NaN.
+  detail::SentinelArray<Point4> pts_{Point4{{kNaN, kNaN, kNaN, kNaN}}};
+  detail::SentinelArray<double> wts_{kNaN};
   std::vector<Index> vertex_cell_;      // live: incident cell; duplicate: target vertex; else NONE
   std::vector<std::uint8_t> status_;    // VertexStatus4
   std::vector<Index> ext_of_;           // public vertex id
@@ -283,9 +330,11 @@ class Triangulation4 {
 
   // Scratch of one insertion (kept to reuse capacity).
   std::vector<Index> conflict_;  // conflict cells, in the order found (also the search queue)
+  std::vector<Index> neighbours_;  // per conflict_ entry: its five neighbour cells
   std::vector<Index> boundary_;  // boundary facets 5 * conflict cell + facet, outside behind
   std::vector<Index> created_;   // new cell of boundary_[i]
-  std::vector<Index> deferred_;  // facets towards cells found pending or outside when seen
+  std::vector<Index> deferred_;  // facets towards cells found pending or outside when seen,
+                                 // each with that cell
   std::size_t num_conflict_ = 0, num_boundary_ = 0;  // used lengths of conflict_, boundary_
   std::size_t num_conflict_infinite_ = 0;           // conflict cells with the infinite vertex
   /// One oriented ridge triangle of the cavity boundary (triangulation4_glue.cpp).
