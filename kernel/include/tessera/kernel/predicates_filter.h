@@ -378,8 +378,11 @@ struct FilterValue {
 TESSERA_FILTER_INLINE bool certain(const FilterValue& v) {
   return (std::fabs(v.det) > v.eps) & v.ok;
 }
-/// Sign of a nonzero det as +1 / -1, branch-free.
-TESSERA_FILTER_INLINE int sign_of(double det) { return 2 * int(det > 0) - 1; }
+/// Sign of a nonzero det as +1 / -1, branch-free: the sign bit, arithmetically shifted to 0 / -1,
+/// or 1 (three integer instructions where a comparison needs a zeroed register, comisd and setcc).
+TESSERA_FILTER_INLINE int sign_of(double det) {
+  return int((__builtin_bit_cast(long long, det) >> 63) | 1);
+}
 
 /// Raw evaluation behind orient2d(): det = (q-p)_i (r-p)_j - (q-p)_j (r-p)_i.
 TESSERA_FILTER_INLINE FilterValue orient2d_value(const Point3& p, const Point3& q, const Point3& r, int i, int j) {
