@@ -81,35 +81,39 @@ void Triangulation4::insert_vertex(Index v, Index hint_cell) {
   const Index nl = star_conflicts(v);
   glue_new_cells(nl);
 
+  // The conflict cells are freed (their infinite ones were counted by find_conflicts()): only
+  // writes, to lines the gluing may have pushed out of L1. Their search marks stay: a free cell
+  // is never searched, and its neighbour slots are all rewritten when it is reused.
+  Index* const cells = cells_.data();
   if (options_.weighted) {
     // Vertices of the conflict region that no new cell uses are now hidden (regular
     // triangulations only: in the lifted picture the new point's lower-hull facets swallow them).
     // The new cells' vertices are v and the boundary vertices, which are exactly the vertices
-    // star_conflicts() gave a local id: tag tb + l with l < nl (tb its tag base). The conflict
-    // cells are still intact (the new cells took slots freed by earlier insertions).
+    // star_conflicts() gave a local id, i.e. a tag >= tb (its tag base; every tag is below
+    // tag_base_ = tb + nl, never-tagged slots hold 0 < tb): one load-and-compare per vertex.
+    // Vertex u has tag slot u + 2, u read as signed (the infinite vertex, -2, has slot 0). The
+    // conflict cells are still intact (the new cells took slots freed by earlier insertions);
+    // each is freed once its vertices are read.
     const Index tb = tag_base_ - nl;
-    const Index* const vt = vertex_tag_.data();
-    const Index* const cells = cells_.data();
-    for (std::size_t i = 0; i < num_conflict_; ++i) {
-      const Index* cv = cells + 10 * std::size_t(conflict_[i]);
+    const Index* const vt2 = vertex_tag_.data() + 2;
+    const Index* const cq = conflict_.data();
+    for (std::size_t i = 0, nc = num_conflict_; i < nc; ++i) {
+      Index* const cv = cells + 10 * std::size_t(cq[i]);
+#pragma GCC unroll 5
       for (int k = 0; k < 5; ++k) {
         const Index u = cv[k];
-        if (vt[std::size_t(Index(u + 2))] - tb < nl) [[likely]] continue;  // infinity: slot 0
+        if (vt2[std::int32_t(u)] >= tb) [[likely]] continue;
         if (u == INFINITE_VERTEX4 || status_[u] != std::uint8_t(VertexStatus4::Live)) continue;
         status_[u] = std::uint8_t(VertexStatus4::Hidden);
         vertex_cell_[u] = NONE;
         --num_live_;
         ++num_hidden_;
       }
+      cv[0] = NONE;  // freed; the free list is appended below
     }
+  } else {
+    for (std::size_t i = 0; i < num_conflict_; ++i) cells[10 * std::size_t(conflict_[i])] = NONE;
   }
-
-  // The conflict cells are freed (their infinite ones were counted by find_conflicts()): only
-  // writes, to lines the gluing may have pushed out of L1. Their search marks stay: a free cell
-  // is never searched, and its neighbour slots are all rewritten when it is reused.
-  Index* const cells = cells_.data();
-  for (std::size_t i = 0; i < num_conflict_; ++i)
-    cells[10 * std::size_t(conflict_[i])] = NONE;  // freed; the free list is appended below
   num_infinite_cells_ -= num_conflict_infinite_;
   free_cells_.insert(free_cells_.end(), conflict_.begin(),
                      conflict_.begin() + std::ptrdiff_t(num_conflict_));
@@ -278,14 +282,15 @@ Index Triangulation4::star_conflicts(Index v) {
   // Local ids of the boundary vertices, for the gluing: occurrence (i, r) is vertex
   // kOthers[f][r] of new cell i; its vertex gets the next local id at its first occurrence.
   // vertex_tag_ holds tag_base_ + local id for the vertices seen in this insertion; anything
-  // below tag_base_ (or NONE) is from earlier ones (the bases only grow: each insertion moves
-  // past its ids). Vertex u has tag slot u + 2 (32-bit wrap-around: the infinite vertex NONE - 1
-  // has slot 0, no test). The first occurrences (about one in sixteen) take the only branch,
-  // which also links the vertex to that new cell (it lies in it). Per-cell arrays in lanes
-  // (triangulation4_glue_lanes.h): lid[r * stride + i], the facet f of new cell i at fac[i].
+  // below tag_base_ (0 if never tagged; tag_base_ starts at 1) is from earlier ones (the bases
+  // only grow: each insertion moves past its ids). Vertex u has tag slot u + 2 (32-bit
+  // wrap-around: the infinite vertex NONE - 1 has slot 0, no test). The first occurrences (about
+  // one in sixteen) take the only branch, which also links the vertex to that new cell (it lies
+  // in it). Per-cell arrays in lanes (triangulation4_glue_lanes.h): lid[r * stride + i], the
+  // facet f of new cell i at fac[i].
   const std::size_t stride = detail::glue_stride(nb);
   if (glue_scratch_.size() < 5 * stride) glue_scratch_.resize(5 * stride);
-  if (vertex_tag_.size() < pts_.size() + 2) vertex_tag_.resize(pts_.size() + 2, NONE);
+  if (vertex_tag_.size() < pts_.size() + 2) vertex_tag_.resize(pts_.size() + 2, 0);
   if (tag_base_ >= 0x7fffffffu - Index(4 * nb)) {
     std::fill(vertex_tag_.begin(), vertex_tag_.end(), 0);
     tag_base_ = 1;

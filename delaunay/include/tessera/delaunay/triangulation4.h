@@ -345,7 +345,8 @@ class Triangulation4 {
   };
   std::vector<Index> vertex_tag_;     // slot u + 2 per vertex u (0: infinity): local ids of the
                                       // boundary vertices (gluing, weighted hiding)
-  Index tag_base_ = 0;                // vertex_tag_ entries below it are stale
+  Index tag_base_ = 1;                // vertex_tag_ entries below it are stale (all are
+                                      // below tag_base_ between insertions; 0: never tagged)
   std::vector<Index> glue_scratch_;   // local ids of the occurrences, facets (in lanes)
   std::vector<GlueOp> glue_ops_;      // triangles, then bucketed by smallest local id
   std::vector<Index> glue_bucket_;    // per triangle: bucket, or entry, reference and slot
