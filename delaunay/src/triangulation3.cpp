@@ -166,8 +166,8 @@ InsertOutcome Triangulation3::insert_vertex_(Index v, Index hint) {
   find_conflicts_(seed, v);
   if (veto_ != nullptr && (*veto_)(std::span<const Index>(conflict_cells_))) {
     // Refused: unmark the region and its tested neighbours; the caller drops the slot.
-    for (const Index c : conflict_cells_)  // (the search may leave TESTED on region cells too)
-      cell_mark_[c] &= std::uint8_t(~(MARK_CONFLICT | MARK_TESTED));
+    // (the search may leave TESTED on region cells too, and MARK_BOUNDARY bits when regular)
+    for (const Index c : conflict_cells_) cell_mark_[c] &= MARK_HIDDEN;
     for (const Index f : boundary_facets_) cell_mark_[cell_neighbor_[f] >> 2] &= std::uint8_t(~MARK_TESTED);
     return InsertOutcome::vetoed;
   }

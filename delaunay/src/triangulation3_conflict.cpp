@@ -350,7 +350,7 @@ template <bool W, bool EXACT, class Slow, class Zero>
   const __m256d we = _mm256_set1_pd(wp);
   std::uint64_t undecided = 0;
   const std::size_t tested =
-      conflict_search(cells, facets, scratch, nq, cnb, cvx, cmk, [&](Index n, const Index* nv) {
+      conflict_search(cells, facets, scratch, nq, cnb, cvx, cmk, W, [&](Index n, const Index* nv) {
     if (low_slots(nv)) [[likely]] {
       __m256d w4 = we;
       if constexpr (W)  // lane j: w_j - w_e, as the scalar (w - we)
@@ -403,7 +403,8 @@ bool use_avx2() {
 }  // namespace detail
 
 void Triangulation3::find_conflicts_(Index seed, Index v) {
-  static_assert(MARK_CONFLICT == 1 && MARK_TESTED == 2, "conflict_search's constants");
+  static_assert(MARK_CONFLICT == 1 && MARK_TESTED == 2 && MARK_BOUNDARY == 16,
+                "conflict_search's constants");
   std::size_t nq = conflict_cells_.size();  // seed == NONE: grow the pre-filled region
   if (seed != NONE) {
     conflict_cells_.clear();
@@ -454,7 +455,7 @@ void Triangulation3::find_conflicts_(Index seed, Index v) {
   const bool staged = static_insphere_eps_ > 0;  // batch insertion (always so when `exact`)
   const double static_eps = exact ? 0.0 : static_insphere_eps_;
   const double static_peps = static_power_eps_;
-  conflict_search(conflict_cells_, boundary_facets_, search_scratch_, nq, cnb, cvx, cmk,
+  conflict_search(conflict_cells_, boundary_facets_, search_scratch_, nq, cnb, cvx, cmk, regular,
                   [&](Index n, const Index* nv) {
     if (!regular && low_slots(nv)) [[likely]] {
       const Point3 &qa = pts[nv[0]], &qb = pts[nv[1]], &qc = pts[nv[2]], &qd = pts[nv[3]];

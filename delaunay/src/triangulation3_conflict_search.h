@@ -15,9 +15,13 @@
 /// slots; (c) test them, appending the ones in conflict (TESTED becomes CONFLICT). (Requesting the
 /// candidates' points, in a loop (b) in between or a few candidates ahead in (c), was measured
 /// 0-5% slower: 10^6 uniform.) The boundary facets are then listed by one pass over the
-/// region. Same cells in the same order as a queue-driven search (a level is the FIFO queue's
-/// next stretch) and the same facets in the same order (each facet of a region cell is visited
-/// once, in queue order), but no branch depends on the marks or the answers: the search's
+/// region; with `mark_boundary` (regular triangulations, for the star's hidden-vertex check) it
+/// also sets bit 4 + k of a region cell's mark when its facet k is on the boundary
+/// (Triangulation3::MARK_BOUNDARY << k), from the same loads (the star's own pass over the
+/// boundary facets was a chain of read-modify-writes of one byte). Same cells in the same order
+/// as a queue-driven search (a level is the FIFO queue's next stretch) and the same facets in
+/// the same order (each facet of a region cell is visited once, in queue order), but no branch
+/// depends on the marks or the answers: the search's
 /// loads are cache misses (the cells around a new point were last touched a BRIO round ago),
 /// and a mispredicted branch per visit would keep them from overlapping.
 /// Returns the number of cells tested (calls of `test`).
@@ -26,8 +30,10 @@ template <class Test>
                                                    std::vector<Index>& facets,
                                                    std::vector<Index>& scratch, std::size_t nq,
                                                    const Index* const cnb, const Index* const cvx,
-                                                   std::uint8_t* const cmk, Test&& test) {
-  constexpr std::uint8_t CONFLICT = 1, TESTED = 2;  // Triangulation3::MARK_* (static_assert'ed)
+                                                   std::uint8_t* const cmk, bool mark_boundary,
+                                                   Test&& test) {
+  // Triangulation3::MARK_* (static_assert'ed)
+  constexpr std::uint8_t CONFLICT = 1, TESTED = 2, BOUNDARY = 16;
   std::size_t lo = 0, tested = 0;
   while (lo < nq) {
     const std::size_t hi = nq;
@@ -71,11 +77,15 @@ template <class Test>
   for (std::size_t i = 0; i < nq; ++i) {
     const Index c = cq[i];
     const Index* const cn = cnb + 4 * std::size_t(c);
+    std::size_t outside = 0;  // bit k: facet k is on the boundary (one type: no copies)
 #pragma GCC unroll 4
     for (int k = 0; k < 4; ++k) {
+      const std::size_t out = std::size_t(!(cmk[cn[k] >> 2] & CONFLICT));
       bq[nbf] = 4 * c + Index(k);
-      nbf += std::size_t(!(cmk[cn[k] >> 2] & CONFLICT));
+      nbf += out;
+      outside |= out << k;
     }
+    if (mark_boundary) cmk[c] = std::uint8_t(cmk[c] | outside * BOUNDARY);
   }
   facets.resize(nbf);
   return tested;

@@ -62,11 +62,6 @@ void Triangulation3::star_conflict_region_(Index v) {
   auto slot = [](Index u) { return std::size_t(Index(u + 2)); };
   {
     const Index* const cvx = cell_vertex_.data();
-    if (regular) {  // for (2): which facets of each conflict cell are on the boundary
-      std::uint8_t* const cmk = cell_mark_.data();
-      for (std::size_t i = 0; i < nf; ++i)
-        cmk[bf[i] >> 2] |= std::uint8_t(MARK_BOUNDARY << (bf[i] & 3u));
-    }
     for (std::size_t i = nf; i-- > 0;) {
       const Index* src = cvx + 4 * (bf[i] >> 2);
       const int* fv = FACET_VERTEX[bf[i] & 3u];
@@ -84,7 +79,8 @@ void Triangulation3::star_conflict_region_(Index v) {
   // hidden (listed once: appended to occ with their slot pointing there). Hidden points of
   // destroyed cells are re-attached after the star.
   // Vertex k of a conflict cell lies on each of the cell's facets but facet k: it is on the
-  // boundary if the cell has a boundary facet other than k; only the others are candidates (all
+  // boundary if the cell has a boundary facet other than k (the search, find_conflicts_, left
+  // MARK_BOUNDARY << k in the marks of a regular region); only the others are candidates (all
   // four of a cell without boundary facet, the opposite one of a cell with one), in the order of
   // a test of every vertex. Every vertex is looked up, and only the (rare) hidden one branches:
   // which vertices are candidates and whether one is listed already depend on the cavity, and

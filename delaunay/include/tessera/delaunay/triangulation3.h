@@ -311,8 +311,9 @@ class Triangulation3 {
   static constexpr std::uint8_t MARK_CONFLICT = 1;  ///< scratch: cell is in the conflict region
   static constexpr std::uint8_t MARK_TESTED = 2;    ///< scratch: tested, not in conflict
   static constexpr std::uint8_t MARK_HIDDEN = 4;    ///< persistent: cell has hidden points
-  /// scratch of a regular star: MARK_BOUNDARY << k set when facet k of a conflict cell is on the
-  /// region's boundary (bits 4..7; the cell is freed, marks cleared, at the end of the star)
+  /// scratch of a regular search and star: MARK_BOUNDARY << k set (by find_conflicts_) when
+  /// facet k of a conflict cell is on the region's boundary (bits 4..7; the star frees the cell,
+  /// marks cleared, at its end; a vetoed insertion clears them)
   static constexpr std::uint8_t MARK_BOUNDARY = 16;
 
   Kind kind_;
@@ -405,8 +406,8 @@ class Triangulation3 {
   bool in_conflict_(Index c, Index v) const;
   /// Bowyer-Watson search: from `seed` (already known in conflict) fills conflict_cells_ and
   /// boundary_facets_, marking MARK_CONFLICT (and MARK_TESTED on rejected neighbours, possibly on
-  /// region cells too). With seed == NONE it grows the region already in conflict_cells_ (cells
-  /// marked MARK_CONFLICT).
+  /// region cells too; regular: MARK_BOUNDARY << k on region cells). With seed == NONE it
+  /// grows the region already in conflict_cells_ (cells marked MARK_CONFLICT).
   void find_conflicts_(Index seed, Index v);
   /// Re-triangulates the marked conflict region by starring its boundary from vertex v:
   /// precondition: conflict_cells_ / boundary_facets_ describe a region star-shaped from v
