@@ -85,9 +85,17 @@ void Triangulation4::check_input(std::span<const Point4> points,
     if (!std::isfinite(weights[i]))
       throw InvalidInput("Triangulation4::insert: weight " + std::to_string(i) +
                          " is NaN or infinite");
-  // Vertex numbers are below 2^31: the conflict search reads them as signed 32-bit numbers.
-  if (pts_.size() + points.size() >= std::size_t(0x7fffffffu))
-    throw InvalidInput("Triangulation4::insert: too many points for 31-bit vertex indices");
+  check_size(points.size());
+}
+
+void Triangulation4::check_size(std::size_t more) const {
+  // Cell numbers stay below kMaxCells4 = 2^28 (anatomy4.h), and random points make about 31
+  // cells per vertex: inputs that would come near it are refused here, before anything changes
+  // (one that still reaches it, with many more cells per vertex, stops at new_cell()'s check).
+  // This also keeps vertex numbers below 2^31, read as signed by the conflict search.
+  if (pts_.size() + more > kMaxPoints)
+    throw InvalidInput("Triangulation4::insert: more than " + std::to_string(kMaxPoints) +
+                       " points (cell numbers must stay below 2^28)");
 }
 
 Index Triangulation4::append_vertex(const Point4& p, double w, Index ext) {
@@ -147,8 +155,8 @@ Index Triangulation4::new_cell() {
     return c;
   }
   const Index c = Index(cells_.size() / 10);
-  // Neighbour references 5 * c + f stay below 2^31 (the conflict search marks use the top bit).
-  TESSERA_ASSERT_MSG(c < Index(0x80000000u / 5), "Triangulation4: cell index overflow");
+  // Neighbour references 8 * c + f stay below 2^31 (the conflict search marks use the top bit).
+  TESSERA_ASSERT_MSG(c < Index(kMaxCells4), "Triangulation4: cell index overflow");
   if (cells_.size() == cells_.capacity()) {
     // Grow by a quarter rather than doubling: this array is most of the memory.
     const std::size_t more = cells_.size() / 40 + 64;
@@ -160,8 +168,8 @@ Index Triangulation4::new_cell() {
 
 void Triangulation4::append_cells(std::size_t k, Index* out) {
   const std::size_t c0 = cells_.size() / 10;
-  // Neighbour references 5 * c + f stay below 2^31 (the conflict search marks use the top bit).
-  TESSERA_ASSERT_MSG(c0 + k <= std::size_t(0x80000000u / 5), "Triangulation4: cell index overflow");
+  // Neighbour references 8 * c + f stay below 2^31 (the conflict search marks use the top bit).
+  TESSERA_ASSERT_MSG(c0 + k <= kMaxCells4, "Triangulation4: cell index overflow");
   if (cells_.size() + 10 * k > cells_.capacity()) {
     // Grow by a quarter rather than doubling: this array is most of the memory.
     const std::size_t more = std::max(cells_.size() / 40 + 64, k);
@@ -313,8 +321,7 @@ Index Triangulation4::insert(const Point4& p, double weight, Index hint_cell) {
     throw InvalidInput("Triangulation4::insert: point has a NaN or infinite coordinate");
   if (!std::isfinite(weight))
     throw InvalidInput("Triangulation4::insert: weight is NaN or infinite");
-  if (pts_.size() + 1 >= std::size_t(0x7fffffffu))
-    throw InvalidInput("Triangulation4::insert: too many points for 31-bit vertex indices");
+  check_size(1);
   const Index ext = Index(pts_.size());
   const Index u = append_vertex(p, options_.weighted ? weight : 0.0, ext);
   if (built_) {

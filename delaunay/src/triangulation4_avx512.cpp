@@ -89,6 +89,37 @@ unsigned walk_orients4_avx512(const double* const* p, const double* q) {
   return unsigned(_mm512_cmp_pd_mask(t, _mm512_setzero_pd(), _CMP_LT_OQ)) & 31u;
 }
 
+// POPCNT: every AVX-512 processor has it.
+__attribute__((target("popcnt"))) bool split_batch4_avx512(const double* det, std::size_t k,
+                                                           double eps, const Index* pn,
+                                                           Index* cq, std::size_t& nq) {
+  // The answers as bit masks, four determinants per load (as the evaluators store them): ordered
+  // > 0, and "not greater" than eps in magnitude (NaN included).
+  const __m256d zero = _mm256_setzero_pd(), e = _mm256_set1_pd(eps);
+  const __m256d magnitude = _mm256_castsi256_pd(_mm256_set1_epi64x(0x7fffffffffffffffll));
+  std::uint64_t in = 0, unsure = 0;
+  std::size_t j = 0;
+  for (; j + 4 <= k; j += 4) {
+    const __m256d d = _mm256_loadu_pd(det + j);
+    in |= std::uint64_t(_mm256_movemask_pd(_mm256_cmp_pd(d, zero, _CMP_GT_OQ))) << j;
+    unsure |= std::uint64_t(_mm256_movemask_pd(
+                  _mm256_cmp_pd(_mm256_and_pd(d, magnitude), e, _CMP_NGT_UQ))) << j;
+  }
+  for (; j < k; ++j) {
+    in |= std::uint64_t(det[j] > 0) << j;
+    unsure |= std::uint64_t(!(__builtin_fabs(det[j]) > eps)) << j;
+  }
+  if (unsure != 0) return false;
+  // Sixteen cells at a time, compressed in order.
+  for (std::size_t t = 0; t < k; t += 16) {
+    const __mmask16 live = __mmask16(k - t >= 16 ? 0xffffu : (1u << (k - t)) - 1u);
+    const __mmask16 yes = __mmask16(in >> t) & live;
+    _mm512_mask_compressstoreu_epi32(cq + nq, yes, _mm512_maskz_loadu_epi32(live, pn + t));
+    nq += std::size_t(__builtin_popcount(unsigned(yes)));
+  }
+  return true;
+}
+
 }  // namespace tessera::delaunay::detail
 
 #endif  // __AVX512F__ && __AVX512DQ__

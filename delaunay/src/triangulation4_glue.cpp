@@ -113,8 +113,8 @@ inline void cell_ridges(const Index* l, int f, Ridge out[4]) {
   }
 }
 
-/// The facet 5 c + f of the neighbour slot 10 c + 5 + f.
-inline Index facet_of_slot(Index s) { return s - 5 * (s / 10) - 5; }
+/// The facet reference 8 c + f of the neighbour slot 10 c + 5 + f.
+inline Index facet_of_slot(Index s) { return s - 2 * (s / 10) - 5; }
 
 }  // namespace
 
@@ -139,7 +139,7 @@ void Triangulation4::glue_by_cube(Index nl) {
   Index* const entry = glue_bucket_.data();  // entry[k * stride + i]: ridge k of new cell i
   Index* const ref = entry + 4 * stride;
   Index* const slot = ref + 4 * stride;
-  ridges(lid, lid + 4 * stride, created_.data(), nb, stride, entry, ref, slot);
+  ridges(lid, boundary_.data(), created_.data(), nb, stride, entry, ref, slot);
   for (std::size_t k = 0; k < 4; ++k) {
     const std::size_t b = k * stride;
 #pragma GCC unroll 4

@@ -28,10 +28,10 @@ namespace {
 /// Marks of the conflict search, kept in the cell itself (no line of a separate array to wait
 /// for): the top bit of neighbour slot 0 says the cell was seen (queued for its test or tested),
 /// the top bit of neighbour slot 1 that it is in conflict. Neighbour references are below 2^31
-/// (cell indices below 2^31 / 5, new_cell()), so these bits are free; they are set only during
-/// one insertion, on the conflict cells (freed at the end, their slots rewritten when reused)
-/// and on the cells tested outside (each behind a boundary facet, where star_conflicts() clears
-/// them). Slots read while marks are set are masked with kRefMask.
+/// (cell indices below kMaxCells4 = 2^28, new_cell()), so these bits are free; they are set
+/// only during one insertion, on the conflict cells (freed at the end, their slots rewritten
+/// when reused) and on the cells tested outside (each behind a boundary facet, where
+/// star_conflicts() clears them). Slots read while marks are set are masked with kRefMask.
 constexpr Index kMarkBit = 0x80000000u;
 constexpr Index kRefMask = 0x7fffffffu;
 
@@ -119,7 +119,9 @@ void Triangulation4::insert_vertex(Index v, Index hint_cell) {
                      conflict_.begin() + std::ptrdiff_t(num_conflict_));
   num_cells_ += num_boundary_;
   num_cells_ -= num_conflict_;
-  last_cell_ = created_[num_boundary_ - 1];
+  // The next walk starts from the new cell on the first boundary facet: one of the first
+  // conflict cells', around the point's own cell (the next point is near).
+  last_cell_ = created_[0];
   status_[v] = std::uint8_t(VertexStatus4::Live);
   ++num_live_;
 
@@ -128,23 +130,25 @@ void Triangulation4::insert_vertex(Index v, Index hint_cell) {
 
 void Triangulation4::find_conflicts(Index c0, Index v) {
   // conflict_ doubles as the work queue (breadth first). The untested neighbours of the queued
-  // cells are collected (mark 4, "pending") until at least kBatch of them wait, then their
+  // cells are collected (seen mark, "pending") until at least kBatch of them wait, then their
   // determinants are evaluated together (triangulation4_lanes.h: several cells per vector
-  // operation) and their answers applied: conflict cells (mark 5) join the queue, the others are
-  // outside (mark 6) behind a boundary facet. A facet towards a cell found pending or outside
-  // when its cell is scanned is kept aside and sorted out at the end, when every mark is final.
-  // Every cell next to the region is tested once, as before. The arrays are
-  // raw buffers, kept with room for the worst case of each step, and the in/out answers advance
-  // counts without a branch of their own. The loop waits on the neighbours' vertex and mark slots
-  // (and their points): the neighbours of a cell are decoded and requested as soon as it is
-  // queued, well before its turn.
+  // operation) and their answers applied: conflict cells (conflict mark) join the queue, the
+  // others are outside. Every cell next to the region is tested once. When the region is
+  // complete, one pass over the queued cells' facets lists the boundary facets (those towards a
+  // cell without the conflict mark), cell by cell in queue order. The arrays are raw buffers,
+  // kept with room for the worst case of each step, and the answers advance counts without a
+  // branch of their own. The loop waits on the neighbours' vertex and mark slots (and their
+  // points): the neighbours of a cell are decoded and requested as soon as it is queued, well
+  // before its turn.
   static const detail::SphereDets4 sphere_dets = detail::pick_sphere_dets4();
   static const detail::PowerDets4 power_dets = detail::pick_power_dets4();
-  // The order in which cells are queued and boundary facets found does not depend on kBatch (the
-  // pending cells are the first-seen neighbours in scan order, whatever the batching), so it only
-  // trades the batch's bookkeeping (a mispredicted loop exit or two per batch) against how far
-  // ahead of their test the pending cells are collected.
-  constexpr std::size_t kBatch = 32;
+  static const detail::SplitBatch4 split_batch = detail::pick_split_batch4();
+  // The order in which cells are queued does not depend on kBatch (the pending cells are the
+  // first-seen neighbours in scan order, whatever the batching), so it only trades the batch's
+  // bookkeeping (a mispredicted loop exit or two per batch) against how far ahead of their test
+  // the pending cells are collected.
+  constexpr std::size_t kBatch = 48;
+  static_assert(kBatch + 4 <= 64, "detail::SplitBatch4 takes at most 64 cells");
   auto room = [](std::vector<Index>& a, std::size_t need) {
     if (a.size() < need) a.resize(std::max<std::size_t>(2 * a.size(), need + 64));
   };
@@ -162,18 +166,21 @@ void Triangulation4::find_conflicts(Index c0, Index v) {
   std::size_t ninf = std::size_t(is_infinite(c0));
   room(conflict_, kBatch + 8);
   conflict_[0] = c0;
-  cells[10 * std::size_t(c0) + 5] |= kMarkBit;
-  cells[10 * std::size_t(c0) + 6] |= kMarkBit;
-  Index pn[kBatch + 4], pfc[kBatch + 4];  // pending cells and the facets they were seen through
+  cells[10 * std::size_t(c0) + 5] |= kMarkBit;  // seen; decode() marks it in conflict
+  Index pn[kBatch + 4];                          // pending cells
   double det[kBatch + 4];
   // The neighbours of queue entry k, decoded (and requested) as soon as it is queued: at
-  // neighbours_[5 k + f].
+  // neighbours_[5 k + f]. The queued cell gets its conflict mark here, where its slots are read
+  // anyway.
   auto decode = [&](const Index* cq, Index* nbr, std::size_t from, std::size_t to) {
     for (std::size_t k = from; k < to; ++k) {
-      const Index* pv = cells + 10 * std::size_t(cq[k]);
+      Index* pv = cells + 10 * std::size_t(cq[k]);
+      Index s[5];
+      for (int f = 0; f < 5; ++f) s[f] = pv[5 + f];
+      pv[6] = s[1] | kMarkBit;
       for (int f = 0; f < 5; ++f) {
         // The marks are in slots 0 and 1 only.
-        const std::size_t n = facet_cell4(f < 2 ? pv[5 + f] & kRefMask : pv[5 + f]);
+        const std::size_t n = facet_cell4(f < 2 ? s[f] & kRefMask : s[f]);
         nbr[5 * k + std::size_t(f)] = Index(n);
         __builtin_prefetch(cells + 10 * n);
         __builtin_prefetch(cells + 10 * n + 9);
@@ -182,34 +189,30 @@ void Triangulation4::find_conflicts(Index c0, Index v) {
   };
   room(neighbours_, 5 * (kBatch + 8));
   decode(conflict_.data(), neighbours_.data(), 0, 1);
-  std::size_t nq = 1, nbf = 0, nd = 0, i = 0;
+  std::size_t nq = 1, i = 0;
+  Index *cq = nullptr, *nbr = nullptr;
+  std::size_t capq = 0, capn = 0;  // their sizes
   for (;;) {
-    // Room for this round: at most 5 facets per queued cell, the queue grows by < kBatch + 4.
-    room(conflict_, nq + kBatch + 8);
-    room(neighbours_, 5 * (nq + kBatch + 8));
-    room(boundary_, nbf + kBatch + 8);
-    room(deferred_, 2 * (nd + 5 * (nq - i) + 8));
-    Index* const cq = conflict_.data();
-    Index* const nbr = neighbours_.data();
-    Index* const bq = boundary_.data();
-    Index* const dq = deferred_.data();
+    // Room for this round: the queue grows by < kBatch + 4.
+    if (nq + kBatch + 8 > capq || 5 * (nq + kBatch + 8) > capn) [[unlikely]] {
+      room(conflict_, nq + kBatch + 8);
+      room(neighbours_, 5 * (nq + kBatch + 8));
+      cq = conflict_.data();
+      nbr = neighbours_.data();
+      capq = conflict_.size();
+      capn = neighbours_.size();
+    }
     std::size_t np = 0;
     for (; i < nq && np < kBatch; ++i) {
-      // No branch: unseen neighbours become pending (seen); the facets towards cells seen but
-      // not (yet) in conflict wait for the end (the five neighbours of a cell are distinct).
-      const Index c = cq[i];
-      const Index* ring = nbr + 5 * i;
+      // No branch: unseen neighbours become pending (seen).
+      Index ring[5];
+      for (int f = 0; f < 5; ++f) ring[f] = nbr[5 * i + std::size_t(f)];
       for (int f = 0; f < 5; ++f) {
-        Index* const nv = cells + 10 * std::size_t(ring[f]);
+        const Index n = ring[f];
+        Index* const nv = cells + 10 * std::size_t(n);
         const Index s0 = nv[5];
-        const std::size_t seen = s0 >> 31, conflict = nv[6] >> 31;
-        const Index e = encode_facet4(c, f);
-        pn[np] = ring[f];
-        pfc[np] = e;
-        np += seen ^ 1;
-        dq[2 * nd] = e;
-        dq[2 * nd + 1] = ring[f];
-        nd += seen & (conflict ^ 1);
+        pn[np] = n;
+        np += ~s0 >> 31;
         nv[5] = s0 | kMarkBit;
       }
     }
@@ -221,39 +224,55 @@ void Triangulation4::find_conflicts(Index c0, Index v) {
     } else {
       for (std::size_t t = 0; t < np; ++t) det[t] = __builtin_nan("");
     }
+    // The answers: conflict cells join the queue (decode() marks them). The static stage first
+    // (triangulation4_filters.h); when it cannot decide one of them (a cell with the infinite
+    // vertex or a lighter point at the same place being replaced: NaN; or |det| within the
+    // bound), the batch is answered again with in_conflict() (the kernel's predicate, out of
+    // line) for those.
     const std::size_t nq0 = nq;
-    for (std::size_t t = 0; t < np; ++t) {
-      const Index n = pn[t];
-      // Static stage first (triangulation4_filters.h); in_conflict() (the kernel's predicate,
-      // out of line) when it cannot decide, for cells with the infinite vertex (NaN) and while
-      // a lighter point at the same place is replaced (NaN).
-      bool conflict = det[t] > 0;
-      if (!(std::fabs(det[t]) > seps)) [[unlikely]] {
-        ++slow;
-        conflict = in_conflict(n, v);
-        const Index* pv = cells + 10 * std::size_t(n);
-        ninf += std::size_t(conflict) &
-                std::size_t((pv[0] == INFINITE_VERTEX4) | (pv[1] == INFINITE_VERTEX4) |
-                            (pv[2] == INFINITE_VERTEX4) | (pv[3] == INFINITE_VERTEX4) |
-                            (pv[4] == INFINITE_VERTEX4));
+    bool sure = true;
+    if (split_batch != nullptr) {
+      sure = split_batch(det, np, seps, pn, cq, nq);
+    } else {
+      for (std::size_t t = 0; t < np; ++t) {
+        sure &= std::fabs(det[t]) > seps;
+        cq[nq] = pn[t];
+        nq += std::size_t(det[t] > 0);
       }
-      cells[10 * std::size_t(n) + 6] |= Index(conflict) << 31;
-      cq[nq] = n;
-      bq[nbf] = pfc[t];
-      nq += std::size_t(conflict);
-      nbf += std::size_t(!conflict);
+    }
+    if (!sure) [[unlikely]] {
+      nq = nq0;
+      for (std::size_t t = 0; t < np; ++t) {
+        const Index n = pn[t];
+        bool conflict = det[t] > 0;
+        if (!(std::fabs(det[t]) > seps)) {
+          ++slow;
+          conflict = in_conflict(n, v);
+          const Index* pv = cells + 10 * std::size_t(n);
+          ninf += std::size_t(conflict) &
+                  std::size_t((pv[0] == INFINITE_VERTEX4) | (pv[1] == INFINITE_VERTEX4) |
+                              (pv[2] == INFINITE_VERTEX4) | (pv[3] == INFINITE_VERTEX4) |
+                              (pv[4] == INFINITE_VERTEX4));
+        }
+        cq[nq] = n;
+        nq += std::size_t(conflict);
+      }
     }
     decode(cq, nbr, nq0, nq);
     tested += np;
   }
-  // The facets towards cells that were outside or pending when seen: boundary facets iff outside.
-  room(boundary_, nbf + nd + 1);
+  // The boundary facets: towards the neighbours without the conflict mark (the outside ones).
+  // At most 4 per cell but the first (which has none towards its finder); readable up to the
+  // gluing's lanes.
+  room(boundary_, 4 * nq + 1 + detail::kGlueLanes);
   Index* const bq = boundary_.data();
-  const Index* const dq = deferred_.data();
-  for (std::size_t t = 0; t < nd; ++t) {
-    const Index e = dq[2 * t], n = dq[2 * t + 1];
-    bq[nbf] = e;
-    nbf += std::size_t(cells[10 * std::size_t(n) + 6] >> 31) ^ 1u;
+  std::size_t nbf = 0;
+  for (std::size_t k = 0; k < nq; ++k) {
+    const Index e0 = encode_facet4(cq[k], 0);
+    for (int f = 0; f < 5; ++f) {
+      bq[nbf] = e0 + Index(f);
+      nbf += std::size_t(cells[10 * std::size_t(nbr[5 * k + std::size_t(f)]) + 6] >> 31) ^ 1u;
+    }
   }
   num_conflict_ = nq;
   num_conflict_infinite_ = ninf;
@@ -287,16 +306,15 @@ Index Triangulation4::star_conflicts(Index v) {
   // wrap-around: the infinite vertex NONE - 1 has slot 0, no test). The first occurrences (about
   // one in sixteen) take the only branch, which also links the vertex to that new cell (it lies
   // in it). Per-cell arrays in lanes (triangulation4_glue_lanes.h): lid[r * stride + i], the
-  // facet f of new cell i at fac[i].
+  // boundary facet of new cell i at boundary_[i] (readable up to the lanes too).
   const std::size_t stride = detail::glue_stride(nb);
-  if (glue_scratch_.size() < 5 * stride) glue_scratch_.resize(5 * stride);
+  if (glue_scratch_.size() < 4 * stride) glue_scratch_.resize(4 * stride);
   if (vertex_tag_.size() < pts_.size() + 2) vertex_tag_.resize(pts_.size() + 2, 0);
   if (tag_base_ >= 0x7fffffffu - Index(4 * nb)) {
     std::fill(vertex_tag_.begin(), vertex_tag_.end(), 0);
     tag_base_ = 1;
   }
   Index* const lid = glue_scratch_.data();
-  Index* const fac = lid + 4 * stride;
   const Index tb = tag_base_;
   Index* const vt = vertex_tag_.data();
   Index* const vcell = vertex_cell_.data();
@@ -322,7 +340,6 @@ Index Triangulation4::star_conflicts(Index v) {
       Index* const ov = cells + 10 * std::size_t(facet_cell4(outer));
       ov[5] &= kRefMask;
       ov[5 + facet_index4(outer)] = encode_facet4(nc, f);
-      fac[i] = Index(f);
       const int* o4 = detail::kOthers[f];
       [[maybe_unused]] Index any = 0;  // OR of the four: the infinite vertex is the only
                                        // number >= 2^31

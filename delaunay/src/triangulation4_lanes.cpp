@@ -41,9 +41,9 @@ namespace {
 using U4 = Index __attribute__((vector_size(16)));  // 4 lanes: SSE2
 }  // namespace
 
-void glue_ridges4_sse2(const Index* lid, const Index* fac, const Index* ids, std::size_t n,
+void glue_ridges4_sse2(const Index* lid, const Index* facets, const Index* ids, std::size_t n,
                        std::size_t stride, Index* entry, Index* ref, Index* slot) {
-  lanes::glue_ridges<U4>(lid, fac, ids, n, stride, entry, ref, slot);
+  lanes::glue_ridges<U4>(lid, facets, ids, n, stride, entry, ref, slot);
 }
 
 namespace {
@@ -96,6 +96,13 @@ PowerDets4 pick_power_dets4() {
 WalkOrients4 pick_walk_orients4() {
 #if defined(TESSERA_T4_AVX512)
   if (simd_level() == 2) return walk_orients4_avx512;
+#endif
+  return nullptr;
+}
+
+SplitBatch4 pick_split_batch4() {
+#if defined(TESSERA_T4_AVX512)
+  if (simd_level() == 2) return split_batch4_avx512;
 #endif
   return nullptr;
 }

@@ -71,6 +71,20 @@ unsigned walk_orients4_avx512(const double* const* p, const double* q);
 /// else nullptr: the walk then evaluates one facet at a time.
 WalkOrients4 pick_walk_orients4();
 
+/// For the conflict search (triangulation4_insert.cpp): the answers of one batch of k <= 64
+/// pending cells pn[t] from their determinants det[t] and the static bound eps. When every
+/// |det[t]| > eps, appends in order the cells with det > 0 to cq[nq..], advances nq and returns
+/// true; otherwise returns false and changes nothing (the caller answers the batch itself).
+using SplitBatch4 = bool (*)(const double* det, std::size_t k, double eps, const Index* pn,
+                             Index* cq, std::size_t& nq);
+#if defined(TESSERA_T4_AVX512)
+bool split_batch4_avx512(const double* det, std::size_t k, double eps, const Index* pn,
+                         Index* cq, std::size_t& nq);
+#endif
+/// The AVX-512 split (compress stores) when this build and CPU have it (as pick_sphere_dets4()),
+/// else nullptr: the search then answers one cell at a time.
+SplitBatch4 pick_split_batch4();
+
 /// The evaluators for this CPU: AVX-512 (4 cells per operation), else AVX2 (2), else SSE2 (1).
 /// The environment variable TESSERA_DISABLE_AVX2 (set to anything) forces the baseline,
 /// TESSERA_DISABLE_AVX512 at most AVX2 (to compare the paths).
@@ -201,10 +215,10 @@ inline void dets(const Index* cells, const double* pts, const double* wts, const
 /// The evaluators of one wide instruction set (triangulation4_avx2.cpp, triangulation4_avx512.cpp),
 /// from its file's determinant vector V and gluing vector U (triangulation4_glue_lanes.h).
 #define TESSERA_T4_LANE_EVALUATORS(SUFFIX, V, U)                                                 \
-  void glue_ridges4_##SUFFIX(const Index* lid, const Index* fac, const Index* ids,             \
+  void glue_ridges4_##SUFFIX(const Index* lid, const Index* facets, const Index* ids,             \
                              std::size_t n, std::size_t stride, Index* entry, Index* ref,      \
                              Index* slot) {                                                    \
-    lanes::glue_ridges<U>(lid, fac, ids, n, stride, entry, ref, slot);                         \
+    lanes::glue_ridges<U>(lid, facets, ids, n, stride, entry, ref, slot);                      \
   }                                                                                            \
   void sphere4_dets_##SUFFIX(const Index* cells, const double* pts, const Index* ns,           \
                              std::size_t k, const double* q, double* det) {                    \

@@ -103,3 +103,37 @@ TEST_CASE("triangulation4 lanes: batched determinants equal the kernel's bit for
     }
   }
 }
+
+TEST_CASE("triangulation4 lanes: the batch split keeps the order of the one-at-a-time answers") {
+  const auto split = delaunay::detail::pick_split_batch4();
+  if (split == nullptr) return;  // no AVX-512 on this CPU (or disabled): the search's own loop
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (std::size_t k : {1u, 4u, 5u, 15u, 16u, 17u, 31u, 36u, 47u, 52u, 64u}) {
+    for (int round = 0; round < 50; ++round) {
+      std::vector<double> det(k);
+      std::vector<Index> pn(k);
+      const double eps = round % 2 ? 0.05 : 0.0;
+      bool sure = true;
+      std::vector<Index> expect;
+      for (std::size_t t = 0; t < k; ++t) {
+        det[t] = u(rng);
+        if (round % 7 == 3 && t == k / 2) det[t] = kNaN;
+        sure = sure && std::fabs(det[t]) > eps;
+        pn[t] = Index(1000 + t);
+        if (det[t] > 0) expect.push_back(pn[t]);
+      }
+      std::vector<Index> cq(8 + k, 7);
+      std::size_t nq = 3;
+      const bool ok = split(det.data(), k, eps, pn.data(), cq.data(), nq);
+      CHECK(ok == sure);
+      if (!ok) {
+        CHECK(nq == 3);
+        continue;
+      }
+      REQUIRE(nq == 3 + expect.size());
+      for (std::size_t t = 0; t < expect.size(); ++t) CHECK(cq[3 + t] == expect[t]);
+      CHECK(cq[2] == 7);
+    }
+  }
+}

@@ -22,8 +22,9 @@
 /// - a cell c owns 10 consecutive Index slots: vertices v0..v4 then neighbours n0..n4
 ///   (40 bytes per cell; during an insertion the conflict search keeps its marks in the top bits
 ///   of n0 and n1, neighbour references being below 2^31);
-/// - neighbour n_f is the cell across facet f, encoded `5 * c' + f'` where f' is the facet of c'
-///   that we cross (the mirror facet): n_{f'}(c') == 5 * c + f always holds;
+/// - neighbour n_f is the cell across facet f, encoded `8 * c' + f'` where f' is the facet of c'
+///   that we cross (the mirror facet): n_{f'}(c') == 8 * c + f always holds (a shift and a mask
+///   to decode; cell numbers are below kMaxCells4 = 2^28, so references are below 2^31);
 /// - one infinite vertex, INFINITE_VERTEX4, closes the triangulation: every hull facet has an
 ///   infinite cell behind it; a cell is infinite when one of its five vertices is infinite;
 /// - a free cell has v0 == NONE; free cell slots are kept on a stack (the free list), nothing is
@@ -45,6 +46,7 @@
 ///   cohyperplanar_side_of_bounded_sphere_perturbed (cohyperplanar_power_test_perturbed) of the
 ///   four finite vertices and q is POSITIVE.
 
+#include <cstddef>
 #include <cstdint>
 
 #include "tessera/kernel/point.h"
@@ -54,11 +56,14 @@ namespace tessera::delaunay {
 /// The one infinite vertex of a Triangulation4 (not an index into the vertex arrays).
 inline constexpr Index INFINITE_VERTEX4 = NONE - 1;
 
-/// Neighbour reference `5 * cell + facet` (see the anatomy above).
-constexpr Index encode_facet4(Index cell, int facet) { return 5 * cell + Index(facet); }
+/// Cell numbers of a Triangulation4 are below this bound (neighbour references below 2^31).
+inline constexpr std::size_t kMaxCells4 = std::size_t(1) << 28;
+
+/// Neighbour reference `8 * cell + facet` (see the anatomy above).
+constexpr Index encode_facet4(Index cell, int facet) { return 8 * cell + Index(facet); }
 /// Cell of a neighbour reference.
-constexpr Index facet_cell4(Index ref) { return ref / 5; }
+constexpr Index facet_cell4(Index ref) { return ref >> 3; }
 /// Facet index (0..4) of a neighbour reference.
-constexpr int facet_index4(Index ref) { return int(ref % 5); }
+constexpr int facet_index4(Index ref) { return int(ref & 7u); }
 
 }  // namespace tessera::delaunay

@@ -135,6 +135,11 @@ class SentinelArray {
 /// Delaunay / regular triangulation of points of R^4 closed by one infinite vertex.
 class Triangulation4 {
  public:
+  /// Most points (all insert() calls together) a triangulation takes: kMaxCells4 / 32 (cell
+  /// numbers must stay below kMaxCells4 = 2^28, and random points make about 31 cells per
+  /// vertex), 8388608.
+  static constexpr std::size_t kMaxPoints = kMaxCells4 / 32;
+
   /// An empty triangulation.
   explicit Triangulation4(const Triangulation4Options& options = {});
 
@@ -145,14 +150,15 @@ class Triangulation4 {
   /// number_of_input_points() + i (before the call). Duplicates are merged and counted, hidden
   /// weighted points kept and counted.
   /// Throws InvalidInput (and changes nothing) for a NaN/infinite coordinate or weight, for a
-  /// weight count mismatch, or when the triangulation is still empty and all the points (with the
-  /// pending ones) lie in one 3-flat.
+  /// weight count mismatch, when the triangulation is still empty and all the points (with the
+  /// pending ones) lie in one 3-flat, or when it would hold more than kMaxPoints points.
   void insert(std::span<const Point4> points, std::span<const double> weights = {});
 
   /// Inserts one point with weight `weight` (ignored when unweighted), walking from `hint_cell`
-  /// (any live cell; NONE = the last cell created). Returns its vertex id. While the points so far
-  /// lie in one 3-flat the point is Pending; the 4-simplex is built as soon as one point leaves
-  /// the flat. Throws InvalidInput for NaN/infinite coordinates or weight.
+  /// (any live cell; NONE = a new cell of the last insertion). Returns its vertex id. While the
+  /// points so far lie in one 3-flat the point is Pending; the 4-simplex is built as soon as one
+  /// point leaves the flat. Throws InvalidInput for NaN/infinite coordinates or weight, or
+  /// beyond kMaxPoints.
   Index insert(const Point4& p, double weight = 0.0, Index hint_cell = NONE);
 
   // ---- location -------------------------------------------------------------------------------
@@ -266,6 +272,8 @@ class Triangulation4 {
   const Index* cell_ptr(Index c) const { return &cells_[10 * std::size_t(c)]; }
 
   void check_input(std::span<const Point4> points, std::span<const double> weights) const;
+  /// Throws InvalidInput when `more` points would exceed kMaxPoints.
+  void check_size(std::size_t more) const;
   Index append_vertex(const Point4& p, double w, Index ext);
   void build_initial_simplex();
   void insert_pending();
@@ -314,7 +322,7 @@ class Triangulation4 {
   std::vector<Index, detail::DefaultInitHugePageAllocator<Index>> cells_;
   std::vector<Index> free_cells_;       // free cell slots (a stack)
   Index infinite_cell_ = NONE;
-  Index last_cell_ = NONE;
+  Index last_cell_ = NONE;             // default walk start: a new cell of the last insertion
   Index replaced_ = NONE;             // during one insertion: same point, lighter weight
   bool built_ = false;
   std::vector<Index> basis_;            // affinely independent pending points (<= 5)
@@ -331,10 +339,8 @@ class Triangulation4 {
   // Scratch of one insertion (kept to reuse capacity).
   std::vector<Index> conflict_;  // conflict cells, in the order found (also the search queue)
   std::vector<Index> neighbours_;  // per conflict_ entry: its five neighbour cells
-  std::vector<Index> boundary_;  // boundary facets 5 * conflict cell + facet, outside behind
+  std::vector<Index> boundary_;  // boundary facets 8 * conflict cell + facet, outside behind
   std::vector<Index> created_;   // new cell of boundary_[i]
-  std::vector<Index> deferred_;  // facets towards cells found pending or outside when seen,
-                                 // each with that cell
   std::size_t num_conflict_ = 0, num_boundary_ = 0;  // used lengths of conflict_, boundary_
   std::size_t num_conflict_infinite_ = 0;           // conflict cells with the infinite vertex
   /// One oriented ridge triangle of the cavity boundary (triangulation4_glue.cpp).
@@ -347,7 +353,7 @@ class Triangulation4 {
                                       // boundary vertices (gluing, weighted hiding)
   Index tag_base_ = 1;                // vertex_tag_ entries below it are stale (all are
                                       // below tag_base_ between insertions; 0: never tagged)
-  std::vector<Index> glue_scratch_;   // local ids of the occurrences, facets (in lanes)
+  std::vector<Index> glue_scratch_;   // local ids of the occurrences (in lanes)
   std::vector<GlueOp> glue_ops_;      // triangles, then bucketed by smallest local id
   std::vector<Index> glue_bucket_;    // per triangle: bucket, or entry, reference and slot
   std::vector<Index> glue_count_;     // bucket bounds
