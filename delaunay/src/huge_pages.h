@@ -51,4 +51,45 @@ void advise_huge_pages(const Vector& v, std::size_t from, std::size_t to,
   if (to > from) advise_huge_pages_bytes(v.data(), from * sizeof(T), to * sizeof(T), min_bytes);
 }
 
+/// advise_huge_pages() on elements [from, to) of `v`, which the caller fills up to `to`, with
+/// the last, partly filled huge page too when at least 3/4 of it is filled (and it is within the
+/// capacity): then at most 512 KiB of it is resident unused, against at least 384 page faults of
+/// 4 KiB saved (about 9 us each in a virtual machine: 2.2 ms per MiB of 4 KiB pages against
+/// 0.06 for huge pages, measured). A last huge page filled less stays in 4 KiB pages.
+template <class Vector>
+void advise_huge_pages_filled(const Vector& v, std::size_t from, std::size_t to,
+                              std::size_t min_bytes = kHugePageBytes) {
+  using T = typename Vector::value_type;
+  const std::uintptr_t b = reinterpret_cast<std::uintptr_t>(v.data());
+  const std::uintptr_t end = b + to * sizeof(T);
+  std::size_t hi = to;
+  if ((end & (kHugePageBytes - 1)) >= kHugePageBytes / 4 * 3)
+    hi = std::size_t(((end | (kHugePageBytes - 1)) + 1 - b + sizeof(T) - 1) / sizeof(T));
+  advise_huge_pages(v, from, hi, min_bytes);
+}
+
+/// Reserves room for n elements in `v` (a HugePageVector: blocks of at least 2 MiB start on a
+/// 2 MiB boundary), with the capacity rounded up to the end of the last huge page when
+/// advise_huge_pages_filled() takes it, and advises huge pages for the elements from size() to
+/// n, which the caller is about to fill from the front.
+template <class Vector>
+void reserve_huge_pages(Vector& v, std::size_t n) {
+  using T = typename Vector::value_type;
+  const std::size_t bytes = n * sizeof(T);
+  std::size_t cap = n;
+  if (bytes >= kHugePageBytes && (bytes & (kHugePageBytes - 1)) >= kHugePageBytes / 4 * 3)
+    cap = (((bytes | (kHugePageBytes - 1)) + 1) + sizeof(T) - 1) / sizeof(T);
+  if (v.capacity() >= n) {  // (no reallocation for the rounding alone)
+    advise_huge_pages_filled(v, v.size(), n);
+    return;
+  }
+  // A new block, advised before the old elements are copied in: the copy would fault its first
+  // pages in as 4 KiB pages, and with them its first huge page.
+  Vector fresh;
+  fresh.reserve(cap);
+  advise_huge_pages_filled(fresh, 0, n);
+  fresh.assign(v.begin(), v.end());
+  v.swap(fresh);
+}
+
 }  // namespace tessera::delaunay::detail

@@ -338,7 +338,11 @@ std::vector<Index> order_rounds(const std::uint64_t* keys, std::size_t n, int ke
   order.reserve(n);
   detail::advise_huge_pages(order, 0, n, detail::kHugePageBytes);
   order.resize(n);
-  for (std::size_t i = 0; i < n; ++i) order[i] = items[i].index();
+  if (options.ranks) {
+    for (std::size_t i = 0; i < n; ++i) order[items[i].index()] = Index(i);
+  } else {
+    for (std::size_t i = 0; i < n; ++i) order[i] = items[i].index();
+  }
   return order;
 }
 

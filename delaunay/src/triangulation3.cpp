@@ -32,10 +32,7 @@ Triangulation3::Triangulation3(Kind kind) : kind_(kind) {}
 Index Triangulation3::add_vertex_(const Point3& p, double w, VertexState s) {
   const Index id = Index(points_.size());
   points_.push_back(p);
-  if (is_regular()) {
-    weights_.push_back(w);
-    hidden_next_.push_back(NONE);
-  }
+  if (is_regular()) weights_.push_back(w);
   vertex_cell_.push_back(NONE);
   vertex_state_.push_back(s);
   vertex_tag_.push_back(NONE);
@@ -53,7 +50,7 @@ Index Triangulation3::new_cell_() {
   const Index c = Index(cell_mark_.size());
   TESSERA_ASSERT_MSG(c < (NONE >> 2) - CELL_CHUNK, "Triangulation3: too many cells for 32-bit ids");
   cell_vertex_.resize(cell_vertex_.size() + 4 * CELL_CHUNK, NONE);
-  cell_neighbor_.resize(cell_neighbor_.size() + 4 * CELL_CHUNK, NONE);
+  cell_neighbor_.resize(cell_neighbor_.size() + 4 * CELL_CHUNK);  // (default-init: no fill)
   cell_mark_.resize(cell_mark_.size() + CELL_CHUNK, 0);
   const std::size_t f0 = free_cells_.size();  // c + CHUNK - 1, ..., c + 1 (one resize)
   free_cells_.resize(f0 + CELL_CHUNK - 1);
@@ -239,15 +236,11 @@ std::vector<Index> Triangulation3::insert(std::span<const WeightedPoint3> points
 std::vector<Index> Triangulation3::insert_batch_(std::span<const Point3> points,
                                                  std::span<const WeightedPoint3> weighted) {
   const std::size_t n = weighted.empty() ? points.size() : weighted.size();
-  auto input = [&](std::size_t i) -> const Point3& {
-    return weighted.empty() ? points[i] : weighted[i].p;
-  };
   const Index base = Index(points_.size());
   const std::size_t nb0 = points_.size(), nv = nb0 + n;
-  points_.reserve(nv);
-  // Huge pages (advise_huge_pages) for the vertex arrays read at random by the search and the
+  // Huge pages (reserve_huge_pages) for the vertex arrays read at random by the search and the
   // star, before their first touch (the fills below touch the new slots nb0..nv - 1 exactly).
-  detail::advise_huge_pages(points_, nb0, nv, detail::kHugePageBytes);
+  detail::reserve_huge_pages(points_, nv);
   // ~6.7 cells per vertex for uniform points; reserved pages never touched cost no RSS.
   const std::size_t want = std::size_t(7.0 * double(nv)) + 64;
   if (cell_mark_.capacity() < want) {
@@ -255,22 +248,23 @@ std::vector<Index> Triangulation3::insert_batch_(std::span<const Point3> points,
     cell_neighbor_.reserve(4 * want);
     cell_mark_.reserve(want);
   }
-  // Huge pages for the cell arrays, which the insertions read at random (advise_huge_pages;
-  // before the sort, which uses their front, below). They are filled in order from the front as
-  // cells are created: advised up to a low estimate of the cells the batch makes, 5.5 per point
-  // (measured: 5.9 on integer grids, 6.4 per vertex and 5.8 per point with uniform weights in
-  // [0,1e-4), 6.7 uniform), so that the last, partly used huge page is rarely one of them;
-  // points on a sphere (3 per point) or heavily hidden weighted points make fewer, and
-  // then up to 2 MiB per array is resident unused.
+  // Huge pages for the cell arrays, which the insertions read at random
+  // (advise_huge_pages_filled; before the sort, which uses their front, below). They are filled
+  // in order from the front as cells are created: advised up to a low estimate of the cells the
+  // batch makes, 5.5 per point (measured: 5.9 on integer grids, 6.4 per vertex and 5.8 per point
+  // with uniform weights in [0,1e-4), 6.7 uniform), so that the last, partly used huge page is
+  // rarely one of them; points on a sphere (3 per point) or heavily hidden weighted points make
+  // fewer, and then up to 2 MiB per array is resident unused.
   // The rest of the batch's cells (uniform: a sixth of them, the last 20 MiB of each array, 10^4
   // page faults) is advised as the batch goes, up to a projection of the final count (see the
   // insertion loop below).
   const std::size_t cells0 = cell_mark_.size();
   std::size_t advised_cells = cells0 + std::size_t(5.5 * double(n));
   auto advise_cells = [&](std::size_t c1) {
-    detail::advise_huge_pages(cell_vertex_, 4 * cells0, 4 * c1);
-    detail::advise_huge_pages(cell_neighbor_, 4 * cells0, 4 * c1);
-    detail::advise_huge_pages(cell_mark_, cells0, c1);
+    const std::size_t min_bytes = 2 * detail::kHugePageBytes;
+    detail::advise_huge_pages_filled(cell_vertex_, 4 * cells0, 4 * c1, min_bytes);
+    detail::advise_huge_pages_filled(cell_neighbor_, 4 * cells0, 4 * c1, min_bytes);
+    detail::advise_huge_pages_filled(cell_mark_, cells0, c1, min_bytes);
   };
   advise_cells(advised_cells);
 
@@ -281,68 +275,64 @@ std::vector<Index> Triangulation3::insert_batch_(std::span<const Point3> points,
   SpatialSortOptions sort_options;
   sort_options.scratch = cell_vertex_.data() + cell_vertex_.size();
   sort_options.scratch_bytes = (cell_vertex_.capacity() - cell_vertex_.size()) * sizeof(Index);
-  std::vector<Index> order;
+  // Ranks, not the order: input point i becomes vertex base + rank[i] (see below), placed by a
+  // scatter, and the answer is a map over the same buffer at the end (the order would need a
+  // gather here and, at the end, the inverse permutation in place: a chain of dependent loads).
+  sort_options.ranks = true;
+  std::vector<Index> rank;
   if (weighted.empty()) {
-    order = spatial_sort(points, sort_options);
+    rank = spatial_sort(points, sort_options);
   } else {
     // The sort reads packed coordinates: the new slots of points_ hold them in input order
     // meanwhile (no copy of the input: 32 bytes per point less at the peak, fewer fresh pages).
     points_.resize(nv);
     for (std::size_t i = 0; i < n; ++i) points_[nb0 + i] = weighted[i].p;
-    order = spatial_sort(std::span<const Point3>(points_).subspan(nb0), sort_options);
+    rank = spatial_sort(std::span<const Point3>(points_).subspan(nb0), sort_options);
+  }
+  detail::reserve_huge_pages(vertex_cell_, nv);
+  vertex_state_.reserve(nv);
+  detail::reserve_huge_pages(vertex_tag_, nv + 2);
+  if (is_regular()) detail::reserve_huge_pages(weights_, nv);
+  // Vertex ids follow the insertion order, so that consecutive insertions touch neighbouring
+  // memory (points_, vertex_cell_): input point i becomes vertex base + rank[i].
+  // (add_vertex_ in bulk: one resize per array instead of a push_back per array and point)
+  const std::size_t nadd = n;
+  points_.resize(nb0 + nadd);
+  vertex_cell_.resize(nb0 + nadd, NONE);
+  vertex_state_.resize(nb0 + nadd, VertexState::pending);
+  vertex_tag_.resize(nb0 + nadd + 2, NONE);
+  if (is_regular()) weights_.resize(nb0 + nadd);  // 0 for unweighted points
+  if (weighted.empty()) {
+    for (std::size_t i = 0; i < nadd; ++i) points_[nb0 + rank[i]] = points[i];
+  } else {
+    // One scatter for point and weight (sequential reads of the input, independent stores).
+    for (std::size_t i = 0; i < nadd; ++i) {
+      const std::size_t r = nb0 + rank[i];
+      points_[r] = weighted[i].p;
+      weights_[r] = weighted[i].w;
+    }
   }
 
   std::array<std::size_t, 4> simplex{};
   bool build_now = false;
   if (!built_) {
-    // Candidates: pending vertices first, then the new points in insertion order. Checked before
-    // anything changes, so that a degenerate input leaves the triangulation as it was.
-    // (Listed on the fly: the candidates are rarely more than the first few.)
+    // Candidates: pending vertices first, then the new points in insertion order. A degenerate
+    // input is found before any cell changes and leaves the triangulation as it was (its new
+    // slots are dropped). (Listed on the fly: the candidates are rarely more than the first few.)
     const std::size_t np = pending_.size();
     auto cand = [&](std::size_t i) { return i < np ? pending_[i] : base + Index(i - np); };
-    auto pt = [&](Index v) -> const Point3& {
-      return v < base ? points_[v] : input(order[v - base]);
-    };
-    if (!find_simplex(np + order.size(), cand, pt, simplex)) {
+    auto pt = [&](Index v) -> const Point3& { return points_[v]; };
+    if (!find_simplex(np + nadd, cand, pt, simplex)) {
       points_.resize(nb0);
+      vertex_cell_.resize(nb0);
+      vertex_state_.resize(nb0);
+      vertex_tag_.resize(nb0 + 2);
+      if (is_regular()) weights_.resize(nb0);
       throw InvalidInput("Triangulation3::insert: all points lie in one plane (fewer than 4 "
                          "affinely independent points)");
     }
     build_now = true;
     for (std::size_t& x : simplex) x = cand(x);  // now vertex ids
-  }
-  vertex_cell_.reserve(nv);
-  vertex_state_.reserve(nv);
-  vertex_tag_.reserve(nv + 2);
-  if (is_regular()) {
-    weights_.reserve(nv);
-    hidden_next_.reserve(nv);
-  }
-  // Vertex ids follow the insertion order, so that consecutive insertions touch neighbouring
-  // memory (points_, vertex_cell_): input point order[r] becomes vertex base + r.
-  // (add_vertex_ in bulk: one resize per array instead of a push_back per array and point)
-  const std::size_t nadd = n;
-  detail::advise_huge_pages(weights_, nb0, nv, detail::kHugePageBytes);
-  detail::advise_huge_pages(vertex_cell_, nb0, nv, detail::kHugePageBytes);
-  detail::advise_huge_pages(hidden_next_, nb0, nv, detail::kHugePageBytes);
-  detail::advise_huge_pages(vertex_tag_, nb0 + 2, nv + 2, detail::kHugePageBytes);
-  points_.resize(nb0 + nadd);
-  vertex_cell_.resize(nb0 + nadd, NONE);
-  vertex_state_.resize(nb0 + nadd, VertexState::pending);
-  vertex_tag_.resize(nb0 + nadd + 2, NONE);
-  if (is_regular()) {
-    weights_.resize(nb0 + nadd);  // 0 for unweighted points
-    hidden_next_.resize(nb0 + nadd, NONE);
-  }
-  if (weighted.empty()) {
-    for (std::size_t r = 0; r < nadd; ++r) points_[nb0 + r] = points[order[r]];
-  } else {
-    // One gather for point and weight (the same 32 bytes of the input, a cache miss each).
-    for (std::size_t r = 0; r < nadd; ++r) {
-      const WeightedPoint3& q = weighted[order[r]];
-      points_[nb0 + r] = q.p;
-      weights_[nb0 + r] = q.w;
-    }
   }
   // Static in-sphere bound for the batch (Meyer & Pion's static filters, as CGAL's Epick):
   // with W_k >= every |fl(p_k - q_k)| for p, q in the bounding box of all vertex slots
@@ -434,7 +424,8 @@ std::vector<Index> Triangulation3::insert_batch_(std::span<const Point3> points,
     // Huge pages for the cells still to come: every 4096 points of the second half of the
     // batch (most of the last BRIO round, whose cells per point are steady; earlier rounds make
     // more per point on grids), up to 98% of the count projected from the cells per point of
-    // that half so far, so that the last advised huge page is rarely a partly used one.
+    // that half so far, so that the last advised huge page is rarely a partly used one (unless
+    // at least 3/4 of it is used: advise_huge_pages_filled).
     if (r + 1 == nadd / 2) half = {r + 1, cell_mark_.size()};
     if ((r & 4095) == 4095 && half.first > 0 && 8 * r > 5 * nadd) {
       const double per_point =
@@ -450,26 +441,12 @@ std::vector<Index> Triangulation3::insert_batch_(std::span<const Point3> points,
   lazy_vertex_cells_ = false;
   rebuild_vertex_cells_();
   // Second pass: a dead slot's merge target is final only once every point is in.
-  // result[order[r]] = the vertex of slot base + r, computed in the buffer of `order` (one array
-  // of 4 bytes per point less at the peak, and no zeroed fresh pages): the permutation's cycles
-  // are followed from each position not yet written.
-  auto vertex_of_slot = [&](std::size_t r) {
-    const Index v = base + Index(r);
-    return vertex_state_[v] == VertexState::dead ? vertex_cell_[v] : v;
-  };
-  std::vector<Index> result = std::move(order);
-  std::vector<bool> written(nadd, false);
-  for (std::size_t s = 0; s < nadd; ++s) {
-    if (written[s]) continue;
-    std::size_t r = s, t = result[s];  // writes vertex_of_slot(r) at t = order[r]
-    while (t != s) {
-      const std::size_t next = result[t];  // order[t], consumed before it is overwritten
-      result[t] = vertex_of_slot(r);
-      written[t] = true;
-      r = t;
-      t = next;
-    }
-    result[s] = vertex_of_slot(r);  // the cycle's start: never visited again
+  // result[i] = the vertex of slot base + rank[i], in the buffer of `rank` (one array of 4 bytes
+  // per point less at the peak, and no zeroed fresh pages).
+  std::vector<Index> result = std::move(rank);
+  for (Index& x : result) {
+    const Index v = base + x;
+    x = vertex_state_[v] == VertexState::dead ? vertex_cell_[v] : v;
   }
   return result;
 }
@@ -526,10 +503,7 @@ Index Triangulation3::insert_unless(const Point3& p, Index hint, const ConflictV
   // v is the last slot and nothing refers to it: drop it.
   TESSERA_ASSERT(Index(points_.size()) == v + 1);
   points_.pop_back();
-  if (is_regular()) {
-    weights_.pop_back();
-    hidden_next_.pop_back();
-  }
+  if (is_regular()) weights_.pop_back();
   vertex_cell_.pop_back();
   vertex_state_.pop_back();
   vertex_tag_.pop_back();

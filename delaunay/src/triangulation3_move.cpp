@@ -210,7 +210,7 @@ Index Triangulation3::move(Index v, const Point3& p) {
   for (const Index u : keep) {
     vertex_state_[u] = VertexState::pending;
     vertex_cell_[u] = NONE;
-    if (is_regular()) hidden_next_[u] = NONE;
+    if (is_regular()) hidden_next_(u) = NONE;
   }
   alive_vertices_ = 0;
   hidden_count_ = 0;

@@ -142,7 +142,7 @@ Triangulation3Stats Triangulation3::stats() const {
                    vertex_cell_.capacity() * sizeof(Index) + vertex_state_.capacity() +
                    cell_vertex_.capacity() * sizeof(Index) +
                    cell_neighbor_.capacity() * sizeof(Index) + cell_mark_.capacity() +
-                   free_cells_.capacity() * sizeof(Index) + hidden_next_.capacity() * sizeof(Index) +
+                   free_cells_.capacity() * sizeof(Index) + vertex_tag_.capacity() * sizeof(Index) +
                    hidden_head_.memory_bytes() +
                    pending_.capacity() * sizeof(Index);
   return s;

@@ -195,17 +195,17 @@ void Triangulation3::remove(Index v) {
     Index* const head = hidden_head_.find(c);
     TESSERA_ASSERT(head != nullptr);
     if (*head == v) {
-      *head = hidden_next_[v];
+      *head = hidden_next_(v);
       if (*head == NONE) {
         hidden_head_.erase(c);
         cell_mark_[c] &= std::uint8_t(~MARK_HIDDEN);
       }
     } else {
       Index h = *head;
-      while (hidden_next_[h] != v) h = hidden_next_[h];
-      hidden_next_[h] = hidden_next_[v];
+      while (hidden_next_(h) != v) h = hidden_next_(h);
+      hidden_next_(h) = hidden_next_(v);
     }
-    hidden_next_[v] = NONE;
+    hidden_next_(v) = NONE;
     vertex_state_[v] = VertexState::dead;
     vertex_cell_[v] = NONE;
     --hidden_count_;
@@ -286,7 +286,7 @@ void Triangulation3::remove(Index v) {
   if (is_regular())
     for (const Index c : s.star) {
       if (!(cell_mark_[c] & MARK_HIDDEN)) continue;
-      for (Index h = *hidden_head_.find(c); h != NONE; h = hidden_next_[h]) {
+      for (Index h = *hidden_head_.find(c); h != NONE; h = hidden_next_(h)) {
         s.hidden.push_back(h);
         s.to_aux.insert(h, Index(s.to_big.size()));
         s.to_big.push_back(h);
@@ -322,9 +322,8 @@ void Triangulation3::remove(Index v) {
     }
   }
   aux.hidden_head_.clear();
-  aux.hidden_next_.clear();
   aux.pending_.clear();
-  aux.vertex_tag_.clear();
+  aux.vertex_tag_.assign(2, NONE);  // (also the hidden points' links)
   aux.lazy_vertex_cells_ = false;
   aux.tagged_.clear();
   aux.alive_vertices_ = aux.hidden_count_ = aux.duplicate_count_ = 0;
@@ -545,7 +544,7 @@ void Triangulation3::remove(Index v) {
   // ---- (5) regular: hidden points of the star reappear, stay hidden, or merge ----------------
   for (Index a = n_link; a < n_link + Index(s.hidden.size()); ++a) {
     const Index h = s.to_big[a];
-    hidden_next_[h] = NONE;
+    hidden_next_(h) = NONE;
     switch (aux.vertex_state_[a]) {
       case VertexState::alive:  // vertex_cell_[h] was set by the gluing loop
         vertex_state_[h] = VertexState::alive;

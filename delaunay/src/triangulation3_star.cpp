@@ -50,10 +50,11 @@ void Triangulation3::star_conflict_region_(Index v) {
   // one pass is a serial chain of store-to-load forwardings, which dominated the star).
   // Tag slots: vertex u has slot u + 2 of vertex_tag_ (32-bit wrap-around: INFINITE_VERTEX =
   // NONE - 1 has slot 0, so it needs no test). A slot is only read for a vertex that pass A has
-  // just written, so the slots are never cleared: between operations they hold garbage.
+  // just written, so the slots are never cleared: between operations they hold garbage (and a
+  // hidden vertex's slot its link, hidden_next_(): only cell vertices, alive, are tagged).
   // u is a boundary vertex iff its slot r satisfies r < 3nf and occ[r] == u (used by (2)).
   const std::size_t nocc = 3 * nf + (regular ? 4 * nc : 0);  // (2) appends to the list
-  if (vertex_tag_.size() < points_.size() + 2) vertex_tag_.resize(points_.size() + 2, NONE);
+  TESSERA_ASSERT(vertex_tag_.size() == points_.size() + 2);
   if (tagged_.size() < nocc + 6 * nf + 1) tagged_.resize(nocc + 6 * nf + 1);  // (+1: see (2))
   Index* const vt = vertex_tag_.data();
   Index* const occ = tagged_.data();     // [0, 3nf): vertex of occurrence o; then (2)'s list
@@ -108,7 +109,8 @@ void Triangulation3::star_conflict_region_(Index v) {
           occ[n++] = u;
         }
       }
-      if (mark & MARK_HIDDEN) detach_hidden_(c);  // (touches neither the tags nor the list)
+      // (touches neither the list nor the tags: it reads the links of hidden vertices only)
+      if (mark & MARK_HIDDEN) detach_hidden_(c);
     }
     newly_hidden_.assign(occ + 3 * nf, occ + n);
   }
@@ -278,7 +280,7 @@ void Triangulation3::attach_hidden_(Index v, Index hint) {
                      "Triangulation3: a hidden point outside the convex hull");
   const Index c = loc.cell;
   const auto [head, fresh] = hidden_head_.try_emplace(c, v);
-  hidden_next_[v] = fresh ? NONE : *head;
+  hidden_next_(v) = fresh ? NONE : *head;
   *head = v;
   cell_mark_[c] |= MARK_HIDDEN;
   vertex_cell_[v] = c;
@@ -287,7 +289,7 @@ void Triangulation3::attach_hidden_(Index v, Index hint) {
 void Triangulation3::detach_hidden_(Index c) {
   const Index* const head = hidden_head_.find(c);
   TESSERA_ASSERT(head != nullptr);
-  for (Index h = *head; h != NONE; h = hidden_next_[h]) orphan_hidden_.push_back(h);
+  for (Index h = *head; h != NONE; h = hidden_next_(h)) orphan_hidden_.push_back(h);
   hidden_head_.erase(c);
   cell_mark_[c] &= std::uint8_t(~MARK_HIDDEN);
 }
@@ -296,7 +298,7 @@ void Triangulation3::hidden_points_of_cell(Index c, std::vector<Index>& out) con
   out.clear();
   const Index* const head = hidden_head_.find(c);
   if (head == nullptr) return;
-  for (Index h = *head; h != NONE; h = hidden_next_[h]) out.push_back(h);
+  for (Index h = *head; h != NONE; h = hidden_next_(h)) out.push_back(h);
 }
 
 void Triangulation3::rebuild_vertex_cells_() {

@@ -159,7 +159,7 @@ bool Triangulation3::validate(Triangulation3Report* report) const {
       if (in_conflict_(c, v)) fail("hidden point " + std::to_string(v) + " is not hidden");
       bool listed = false;
       if (const Index* const head = hidden_head_.find(c))
-        for (Index h = *head; h != NONE; h = hidden_next_[h]) listed |= h == v;
+        for (Index h = *head; h != NONE; h = hidden_next_(h)) listed |= h == v;
       if (!listed) fail("hidden point " + std::to_string(v) + " missing from its cell's list");
     } else if (s == VertexState::pending) {
       fail("pending vertex " + std::to_string(v) + " after the first tetrahedron");

@@ -150,3 +150,21 @@ TEST_CASE("spatial_sort: caller's scratch memory gives the same order, too small
     CHECK(std::all_of(small.begin(), small.end(), [](unsigned char c) { return c == 0xCD; }));
   }
 }
+
+TEST_CASE("spatial_sort: ranks are the inverse of the order") {
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (const std::size_t n : {std::size_t(1), std::size_t(3000), std::size_t(50000)}) {
+    CAPTURE(n);
+    std::vector<Point3> pts(n);
+    for (auto& p : pts) p = {u(rng), u(rng), u(rng)};
+    const auto order = spatial_sort(std::span<const Point3>(pts));
+    SpatialSortOptions o;
+    o.ranks = true;
+    const auto rank = spatial_sort(std::span<const Point3>(pts), o);
+    REQUIRE(rank.size() == n);
+    bool inverse = true;
+    for (std::size_t r = 0; r < n; ++r) inverse = inverse && rank[order[r]] == Index(r);
+    CHECK(inverse);
+  }
+}

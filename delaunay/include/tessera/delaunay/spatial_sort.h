@@ -41,6 +41,9 @@ struct SpatialSortOptions {
   /// afterwards. Null: the sort allocates (and frees) its own.
   void* scratch = nullptr;
   std::size_t scratch_bytes = 0;  ///< size of `scratch`
+  /// Return the ranks instead of the order: result[i] = the position of point i in the
+  /// insertion order (the inverse permutation), from the same sort, written by a scatter.
+  bool ranks = false;
 };
 
 /// Bytes of SpatialSortOptions::scratch that spatial_sort() of n points (any dimension) may use.
@@ -52,8 +55,8 @@ template <int D>
 std::uint64_t hilbert_key(const std::uint32_t (&q)[D], int bits);
 
 /// Insertion order for `n` points stored contiguously as D doubles each (`coords[D*i + k]`).
-/// Returns a permutation of 0..n-1. Non-finite coordinates do not crash it (such points get an
-/// arbitrary place); callers reject them before inserting.
+/// Returns a permutation of 0..n-1 (its inverse with options.ranks). Non-finite coordinates do
+/// not crash it (such points get an arbitrary place); callers reject them before inserting.
 template <int D>
 std::vector<Index> spatial_sort(const double* coords, std::size_t n,
                                 const SpatialSortOptions& options = {});

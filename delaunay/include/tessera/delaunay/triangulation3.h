@@ -329,13 +329,14 @@ class Triangulation3 {
   Index infinite_cell_ = NONE;        ///< one cell incident to INFINITE_VERTEX
 
   detail::HugePageVector<Index> cell_vertex_;    ///< 4 per cell (anatomy.h)
-  detail::HugePageVector<Index> cell_neighbor_;  ///< 4 per cell, encoded 4*c'+k'
+  /// 4 per cell, encoded 4*c'+k'; garbage in free cells (not filled when appended: a new cell's
+  /// four links are always written, by the star, the first cell or removal)
+  std::vector<Index, detail::DefaultInitHugePageAllocator<Index>> cell_neighbor_;
   detail::HugePageVector<std::uint8_t> cell_mark_;  ///< 1 per cell
   std::vector<Index> free_cells_;     ///< free cell ids (a stack)
 
-  /// Hidden points (regular): cell -> first hidden vertex; hidden_next_[v] chains the others.
+  /// Hidden points (regular): cell -> first hidden vertex; hidden_next_(v) chains the others.
   detail::IndexMap hidden_head_;
-  detail::HugePageVector<Index> hidden_next_;  ///< per vertex slot (regular only)
 
   std::vector<Index> pending_;        ///< vertex ids waiting for the first tetrahedron
 
@@ -354,9 +355,16 @@ class Triangulation3 {
   struct EdgeSlot { std::uint64_t key; Index facet; };
   std::vector<EdgeSlot> edge_table_;     ///< edge -> facet, for huge cavities
   std::vector<Index> edge_matrix_;       ///< directed local edge -> facet, nb x nb
-  /// Star scratch: slot u + 2 (mod 2^32) of vertex u, INFINITE_VERTEX in slot 0; garbage
-  /// between operations (star step (1)); size >= slots + 2.
-  detail::HugePageVector<Index> vertex_tag_;
+  /// Slot u + 2 (mod 2^32) of vertex u, INFINITE_VERTEX in slot 0; size == vertex slots + 2.
+  /// For an alive vertex (and INFINITE_VERTEX): the star's scratch tag, garbage between
+  /// operations (star step (1)); for a hidden vertex: the next hidden point of its cell
+  /// (hidden_next_()). Tags are only read and written for vertices of cells, which are alive,
+  /// and a vertex's link is written (attach_hidden_) whenever it becomes hidden, so one array
+  /// serves both (regular: 4 bytes per vertex less, and fewer fresh pages).
+  detail::HugePageVector<Index> vertex_tag_ = detail::HugePageVector<Index>(2, NONE);
+  /// The next hidden point after hidden vertex v in its cell's list (NONE: the last).
+  Index& hidden_next_(Index v) { return vertex_tag_[std::size_t(v) + 2]; }
+  Index hidden_next_(Index v) const { return vertex_tag_[std::size_t(v) + 2]; }
   std::vector<Index> tagged_;            ///< scratch of the star's vertex tagging (occurrences,
                                          ///< local ids, matrix entries; see star step (1)):
                                          ///< only grows, its size is not the tag count
