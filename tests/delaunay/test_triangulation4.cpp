@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <limits>
 #include <random>
+#include <span>
 #include <vector>
 
 #include "tessera/common/error.h"
@@ -307,6 +308,24 @@ TEST_CASE("triangulation4: degenerate starts and degenerate inputs") {
     CHECK_THROWS_AS(a.insert(line), InvalidInput);
     CHECK_THROWS_AS(b.insert(plane), InvalidInput);
     CHECK_THROWS_AS(c.insert(same), InvalidInput);
+  }
+  SUBCASE("more than kMaxPoints points -> InvalidInput, nothing changed") {
+    // Cell numbers must stay below 2^28 (8 * cell + facet references): the batch is refused
+    // before anything changes, counting the points already in. (A 4-simplex and duplicates of
+    // its vertices: without the bound the batch would be accepted, as duplicates.)
+    std::vector<Point4> many(Triangulation4::kMaxPoints + 1);
+    const Point4 simplex[5] = {Point4{{0, 0, 0, 0}}, Point4{{1, 0, 0, 0}}, Point4{{0, 1, 0, 0}},
+                               Point4{{0, 0, 1, 0}}, Point4{{0, 0, 0, 1}}};
+    for (std::size_t i = 0; i < many.size(); ++i) many[i] = simplex[i % 5];
+    Triangulation4 t;
+    CHECK_THROWS_AS(t.insert(many), InvalidInput);
+    CHECK(t.number_of_input_points() == 0);
+    const auto first = random_points4(100, Distribution::uniform, 7);
+    t.insert(first);
+    const std::span<const Point4> rest(many.data(), Triangulation4::kMaxPoints - 99);
+    CHECK_THROWS_AS(t.insert(rest), InvalidInput);
+    CHECK(t.number_of_input_points() == 100);
+    check_valid(t);
   }
   SUBCASE("NaN and infinity -> InvalidInput") {
     auto pts = random_points4(10, Distribution::uniform, 1);
