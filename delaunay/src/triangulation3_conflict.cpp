@@ -283,17 +283,17 @@ namespace avx2 {
 /// sign of an exactly zero result, which nothing reads (a call is decided only when
 /// |det| > eps > 0); and the same cells as the SSE2 path (TESSERA_DISABLE_AVX2=1).
 /// `key` and `orient` (optional, a small-integer batch, where every value here is an exact
-/// integer): receive insphere_perturbation_small_batch_decide's input, the keys of a, b, c, d
-/// relative to e and the orientations with e in place of a, b, c, d, as int32; those are
-/// (bcd, -cda, dab, -abc): orient3d(e,b,c,d) = det[b-e; c-e; d-e] = bcd, orient3d(a,e,c,d) =
+/// integer): receive perturbation_positive4's input, the keys of a, b, c, d relative to e
+/// (insphere_perturbation_small_batch's) and the orientations with e in place of a, b, c, d;
+/// those are (bcd, -cda, dab, -abc): orient3d(e,b,c,d) = det[b-e; c-e; d-e] = bcd, orient3d(a,e,c,d) =
 /// det[-(a-e); c-e; d-e] = -cda, orient3d(a,b,e,d) = det[b-e; -(a-e); d-e] = dab and
 /// orient3d(a,b,c,e) = -abc (rows of det[u - a; v - a; w - a] minus a row, then permuted).
 template <bool W>
 [[gnu::always_inline]] inline double sphere_det4(const Point3& a, const Point3& b,
                                                  const Point3& c, const Point3& d, __m256d ex,
                                                  __m256d ey, __m256d ez, __m256d w4,
-                                                 __m128i* key = nullptr,
-                                                 __m128i* orient = nullptr) {
+                                                 __m256d* key = nullptr,
+                                                 __m256d* orient = nullptr) {
   // (ax ay cx cy), (bx by dx dy) -> X, Y; (ay az cy cz), (by bz dy dz) -> Z.
   const __m256d A = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(&a.x)),
                                          _mm_loadu_pd(&c.x), 1);
@@ -308,8 +308,7 @@ template <bool W>
   const __m256d Z = _mm256_sub_pd(_mm256_unpackhi_pd(Az, Bz), ez);
   if (key != nullptr) {
     const __m256d s = _mm256_set1_pd(1024.0);
-    *key = _mm256_cvtpd_epi32(
-        _mm256_add_pd(_mm256_mul_pd(_mm256_add_pd(_mm256_mul_pd(X, s), Y), s), Z));
+    *key = _mm256_add_pd(_mm256_mul_pd(_mm256_add_pd(_mm256_mul_pd(X, s), Y), s), Z);
   }
   const __m256d X1 = _mm256_permute4x64_pd(X, 0x39), Y1 = _mm256_permute4x64_pd(Y, 0x39);
   const __m256d X2 = _mm256_permute4x64_pd(X, 0x4E), Y2 = _mm256_permute4x64_pd(Y, 0x4E);
@@ -323,7 +322,7 @@ template <bool W>
                             _mm256_mul_pd(Z, Z));
   if (orient != nullptr) {
     const __m256d flip = _mm256_set_pd(-0.0, 0.0, -0.0, 0.0);  // lanes 1 and 3
-    *orient = _mm256_cvtpd_epi32(_mm256_xor_pd(_mm256_permute4x64_pd(T, 0x39), flip));
+    *orient = _mm256_xor_pd(_mm256_permute4x64_pd(T, 0x39), flip);
   }
   if constexpr (W) L = _mm256_sub_pd(L, w4);
   else (void)w4;
@@ -332,20 +331,55 @@ template <bool W>
   return _mm_cvtsd_f64(_mm_add_sd(_mm256_castpd256_pd128(H), _mm256_extractf128_pd(H, 1)));
 }
 
+/// insphere_perturbation_small_batch_decide (triangulation3_filters.h) on the vectors of
+/// sphere_det4 (keys and orientations of a, b, c, d as exact integers in double), without a
+/// branch or a memory round trip, so that a small-integer batch can decide the perturbation on
+/// every call and drop the branch on an exact zero (on a grid a third of the calls, a
+/// mispredicted branch each). Returns bit 0: the decision is POSITIVE; bit 1: undecided (the
+/// two largest points both have a zero coefficient; never for valid input, see
+/// insphere_perturbation). The order is the decide function's: by (key, index), e last with
+/// key 0, i.e. by 4 key + index (exact: |key| < 2^29), e's value 4; lane j's rank is the
+/// number of the five values above its own, the top point has rank 0 and the second rank 1.
+[[gnu::always_inline]] inline unsigned perturbation_positive4(__m256d key, __m256d orient) {
+  const __m256d k = _mm256_add_pd(_mm256_mul_pd(key, _mm256_set1_pd(4.0)),
+                                  _mm256_set_pd(3.0, 2.0, 1.0, 0.0));
+  const __m256d g1 = _mm256_cmp_pd(_mm256_permute4x64_pd(k, 0x39), k, _CMP_GT_OQ);
+  const __m256d g2 = _mm256_cmp_pd(_mm256_permute4x64_pd(k, 0x4E), k, _CMP_GT_OQ);
+  const __m256d g3 = _mm256_cmp_pd(_mm256_permute4x64_pd(k, 0x93), k, _CMP_GT_OQ);
+  const __m256d ge = _mm256_cmp_pd(_mm256_set1_pd(4.0), k, _CMP_GT_OQ);
+  // minus the rank (a true compare is -1)
+  const __m256i r = _mm256_add_epi64(
+      _mm256_add_epi64(_mm256_castpd_si256(g1), _mm256_castpd_si256(g2)),
+      _mm256_add_epi64(_mm256_castpd_si256(g3), _mm256_castpd_si256(ge)));
+  const unsigned top = unsigned(_mm256_movemask_pd(_mm256_castsi256_pd(
+      _mm256_cmpeq_epi64(r, _mm256_setzero_si256()))));  // none: e is the top point
+  const unsigned sec = unsigned(_mm256_movemask_pd(_mm256_castsi256_pd(
+      _mm256_cmpeq_epi64(r, _mm256_set1_epi64x(-1)))));  // none (with a top lane): e is second
+  const unsigned pos = unsigned(_mm256_movemask_pd(
+      _mm256_cmp_pd(orient, _mm256_setzero_pd(), _CMP_GT_OQ)));
+  const unsigned nonzero = unsigned(_mm256_movemask_pd(
+      _mm256_cmp_pd(orient, _mm256_setzero_pd(), _CMP_NEQ_OQ)));
+  // the top point decides unless its coefficient is zero (e's is NEGATIVE); then the second
+  const unsigned z = unsigned((top & ~nonzero) != 0);
+  const unsigned positive = unsigned(((top | (sec & -z)) & pos) != 0);
+  const unsigned undecided = z & unsigned(sec != 0) & unsigned((sec & nonzero) == 0);
+  return positive | undecided << 1;
+}
+
 /// The batch search of a Delaunay (W false) or regular (W true) triangulation with the static
 /// bound `eps` in front; `slow(n)` (the exact test of cell n) for infinite cells and undecided
-/// calls. EXACT (Delaunay, small-integer batch: the determinant is exact, `eps` is 0): an
-/// undecided call is an exact zero and goes to `zero(nv, y)` instead, y the perturbation's
-/// decision (insphere_perturbation_small_batch_decide).
-/// Returns the number of calls the static stage decided (the tests minus the undecided ones:
-/// no counter in the loop, whose register pressure kept it in memory).
+/// calls. EXACT (Delaunay, small-integer batch: the determinant is exact, `eps` is 0): every
+/// call decides the perturbation too (perturbation_positive4), which answers an exact zero
+/// (counted in `zeros`); in the never seen case that it cannot, `zero(nv, ZERO)` does.
+/// Returns the number of calls the static stage decided (the tests minus the undecided ones,
+/// zeros included: no counter in the loop, whose register pressure kept it in memory).
 template <bool W, bool EXACT, class Slow, class Zero>
 [[gnu::noinline]] std::uint64_t search(std::vector<Index>& cells, std::vector<Index>& facets,
                                        std::vector<Index>& scratch, std::size_t nq,
                                        const Index* cnb, const Index* cvx,
                                        std::uint8_t* cmk, const Point3* pts, const double* wts,
-                                       const Point3& p, double wp, double eps, Slow&& slow,
-                                       Zero&& zero) {
+                                       const Point3& p, double wp, double eps,
+                                       std::uint64_t& zeros, Slow&& slow, Zero&& zero) {
   const __m256d ex = _mm256_set1_pd(p.x), ey = _mm256_set1_pd(p.y), ez = _mm256_set1_pd(p.z);
   const __m256d we = _mm256_set1_pd(wp);
   std::uint64_t undecided = 0;
@@ -355,22 +389,27 @@ template <bool W, bool EXACT, class Slow, class Zero>
       __m256d w4 = we;
       if constexpr (W)  // lane j: w_j - w_e, as the scalar (w - we)
         w4 = _mm256_sub_pd(_mm256_set_pd(wts[nv[3]], wts[nv[2]], wts[nv[1]], wts[nv[0]]), we);
-      __m128i key, orient;
+      __m256d key, orient;
       const double det =
           sphere_det4<W>(pts[nv[0]], pts[nv[1]], pts[nv[2]], pts[nv[3]], ex, ey, ez, w4,
                          EXACT ? &key : nullptr, EXACT ? &orient : nullptr);
+      if constexpr (EXACT) {
+        // The sign, or on an exact zero the perturbation's decision, as flags: no branch on
+        // the zeros (a third of the calls on a grid, unpredictable; the scalar decision behind
+        // that branch measured 15% slower when made on every call, this one faster).
+        const unsigned y = perturbation_positive4(key, orient);
+        const bool flat = det == 0;
+        if ((y >> 1) & unsigned(flat)) [[unlikely]] {
+          ++undecided;
+          return zero(nv, Sign::ZERO);
+        }
+        zeros += std::uint64_t(flat);
+        return bool((det < 0) | (flat & bool(y & 1u)));  // the predicate is -sign(det)
+      }
       // One predictable branch (decided or not); the answer itself is a flag, not a branch.
-      // (EXACT on a grid: a third of the calls are exact zeros, but deciding the perturbation on
-      // every call to drop the branch measured 15% slower, 10^6 grid points.)
       if (std::fabs(det) > eps) [[likely]]
         return det < 0;  // the predicate is -sign(det)
       ++undecided;
-      if constexpr (EXACT) {
-        alignas(16) std::int32_t k[4], o[4];
-        _mm_store_si128(reinterpret_cast<__m128i*>(k), key);
-        _mm_store_si128(reinterpret_cast<__m128i*>(o), orient);
-        return zero(nv, detail::insphere_perturbation_small_batch_decide(k, o));
-      }
     } else {
       ++undecided;
     }
@@ -434,19 +473,24 @@ void Triangulation3::find_conflicts_(Index seed, Index v) {
 #ifdef TESSERA_T3_AVX2
   if (kUseAvx2) {
     if (!regular && static_insphere_eps_ > 0) {
+      std::uint64_t zeros = 0;  // exact zeros decided by the perturbation (EXACT)
       fast_sphere =
           exact ? avx2::search<false, true>(conflict_cells_, boundary_facets_, search_scratch_,
-                                            nq, cnb, cvx, cmk, pts, wts, p, 0.0, 0.0, slow, zero)
+                                            nq, cnb, cvx, cmk, pts, wts, p, 0.0, 0.0, zeros,
+                                            slow, zero)
                 : avx2::search<false, false>(conflict_cells_, boundary_facets_, search_scratch_,
                                              nq, cnb, cvx, cmk, pts, wts, p, 0.0,
-                                             static_insphere_eps_, slow, zero);
+                                             static_insphere_eps_, zeros, slow, zero);
       counters_.insphere_calls += fast_sphere;
+      counters_.insphere_filter_failures += zeros;  // as zero() counts them
+      counters_.insphere_perturbed += zeros;
       return;
     }
     if (regular && static_power_eps_ > 0) {
+      std::uint64_t zeros = 0;  // (unused: not EXACT)
       fast_power = avx2::search<true, false>(conflict_cells_, boundary_facets_, search_scratch_,
                                              nq, cnb, cvx, cmk, pts, wts, p, wts[v],
-                                             static_power_eps_, slow, zero);
+                                             static_power_eps_, zeros, slow, zero);
       counters_.power_calls += fast_power;
       return;
     }

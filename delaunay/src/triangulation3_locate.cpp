@@ -41,6 +41,30 @@ namespace {
 
 #include "triangulation3_walk.h"
 
+/// Sets loc.type (and li, lj) for p in the closed cell loc.cell, from the mask of the facets
+/// whose plane holds p (bit k: facet k): none, strictly inside; one, on that facet; else on the
+/// edge (2) or the vertex (3) formed by the vertices not opposite such a facet.
+void set_location_type(Location& loc, unsigned zero_mask) {
+  int rest[4], nr = 0;
+  for (int k = 0; k < 4; ++k)
+    if (!(zero_mask >> k & 1u)) rest[nr++] = k;
+  const int zeros = 4 - nr;
+  if (zeros == 0) {
+    loc.type = LocateType::in_cell;
+  } else if (zeros == 1) {
+    loc.type = LocateType::on_facet;
+    loc.li = __builtin_ctz(zero_mask);
+  } else if (zeros == 2) {
+    loc.type = LocateType::on_edge;
+    loc.li = rest[0];
+    loc.lj = rest[1];
+  } else {
+    TESSERA_ASSERT_MSG(zeros == 3, "Triangulation3::locate: flat cell");
+    loc.type = LocateType::on_vertex;
+    loc.li = rest[0];
+  }
+}
+
 /// orient4 of walk_loop in scalar doubles.
 [[gnu::always_inline]] inline unsigned orient4_scalar(const Point3& p, const Point3& a,
                                                       const Point3& b, const Point3& c,
@@ -52,7 +76,8 @@ namespace {
   const double o3 = detail::orient3d_value(a, b, c, p);
   above = o0 > cert_eps && o1 > cert_eps && o2 > cert_eps && o3 > cert_eps;
   return unsigned(o0 < 0) | unsigned(o1 < 0) << 1 | unsigned(o2 < 0) << 2 |
-         unsigned(o3 < 0) << 3;
+         unsigned(o3 < 0) << 3 | unsigned(o0 > 0) << 4 | unsigned(o1 > 0) << 5 |
+         unsigned(o2 > 0) << 6 | unsigned(o3 > 0) << 7;
 }
 
 }  // namespace
@@ -76,7 +101,7 @@ namespace avx2 {
 
 [[gnu::noinline]] Index walk(const Point3& p, Index c, const Index* cvx, const Index* cnb,
                              const Point3* pts, std::uint64_t& rng, std::uint64_t& steps,
-                             double cert_eps, bool& certified) {
+                             double cert_eps, bool& certified, unsigned& signs) {
   const __m256d px = _mm256_set1_pd(p.x), py = _mm256_set1_pd(p.y), pz = _mm256_set1_pd(p.z);
   const __m256d eps4 = _mm256_set1_pd(cert_eps), zero = _mm256_setzero_pd();
   // Lane k: orient3d_value(a, b, c, d) with the k-th point replaced by p.
@@ -99,9 +124,10 @@ namespace avx2 {
                       _mm256_mul_pd(day, minor(baz, cax, bax, caz))),
         _mm256_mul_pd(daz, minor(bax, cay, bay, cax)));
     above = _mm256_movemask_pd(_mm256_cmp_pd(o, eps4, _CMP_GT_OQ)) == 15;
-    return unsigned(_mm256_movemask_pd(_mm256_cmp_pd(o, zero, _CMP_LT_OQ)));
+    return unsigned(_mm256_movemask_pd(_mm256_cmp_pd(o, zero, _CMP_LT_OQ))) |
+           unsigned(_mm256_movemask_pd(_mm256_cmp_pd(o, zero, _CMP_GT_OQ))) << 4;
   };
-  return walk_loop(c, cvx, cnb, pts, rng, steps, cert_eps, certified, orient4);
+  return walk_loop(c, cvx, cnb, pts, rng, steps, cert_eps, certified, signs, orient4);
 }
 
 const bool kWalkAvx2 = detail::use_avx2();
@@ -111,23 +137,25 @@ const bool kWalkAvx2 = detail::use_avx2();
 #pragma GCC pop_options
 #endif
 
-Index Triangulation3::walk_inexact_(const Point3& p, Index c, double cert_eps,
-                                    bool* certified) const {
+Index Triangulation3::walk_inexact_(const Point3& p, Index c, double cert_eps, bool* certified,
+                                    unsigned* signs) const {
   std::uint64_t steps = 0;
   bool cert = false;
+  unsigned sg = 0;
 #ifdef TESSERA_T3_WALK_AVX2
   if (avx2::kWalkAvx2)
     c = avx2::walk(p, c, cell_vertex_.data(), cell_neighbor_.data(), points_.data(), rng_, steps,
-                   cert_eps, cert);
+                   cert_eps, cert, sg);
   else
 #endif
     c = walk_loop(c, cell_vertex_.data(), cell_neighbor_.data(), points_.data(), rng_, steps,
-                  cert_eps, cert,
+                  cert_eps, cert, sg,
                   [&p](const Point3& a, const Point3& b, const Point3& cc, const Point3& d,
                        double eps, bool& above) {
                     return orient4_scalar(p, a, b, cc, d, eps, above);
                   });
   if (certified != nullptr) *certified = cert;
+  if (signs != nullptr) *signs = sg;
   if (steps >= std::uint64_t(INEXACT_WALK_STEPS)) ++counters_.exact_walk_restarts;
   counters_.walk_steps += steps;
   return c;
@@ -140,19 +168,25 @@ Location Triangulation3::locate_(const Point3& p, Index hint, bool slot_point) c
                                                                             : random_cell_hint_();
   // During a batch, the static orient3d bound holds for the points of vertex slots (all in the
   // batch's box): a certified last cell of the plain walk is the exact walk's answer, which
-  // would test its four facets (one random draw, one step) and find p strictly inside.
+  // would test its four facets (one random draw, one step) and find p strictly inside. In a
+  // small-integer batch the plain orientations are exact (orient3d_small_batch): a last cell
+  // with none negative holds p (closed), and the exact walk would stop there too, with the
+  // same zeros (p on a facet, an edge or a vertex: the common case on integer grids).
   bool certified = false;
-  c = walk_inexact_(p, c, slot_point ? static_orient_eps_ : 0.0, &certified);
-  if (certified) {
+  unsigned signs = 0;
+  c = walk_inexact_(p, c, slot_point ? static_orient_eps_ : 0.0, &certified, &signs);
+  const bool closed = slot_point && static_exact_insphere_ && signs != 0 && (signs & 15u) == 0;
+  if (certified || closed) {
     xorshift(rng_);  // the exact walk's draw: the same random sequence as without this shortcut
     ++counters_.walk_steps;
+    if (!certified) counters_.orient_calls += 4;  // the exact walk's four tests
     for (int k = 0; k < 4; ++k) {  // the conflict search starts here (see below)
       const Index n = cell_neighbor_[4 * c + Index(k)] >> 2;
       __builtin_prefetch(&cell_vertex_[4 * n]);
       __builtin_prefetch(&cell_mark_[n]);
     }
     loc.cell = c;
-    loc.type = LocateType::in_cell;
+    set_location_type(loc, certified ? 0u : ~(signs >> 4) & 15u);
     return loc;
   }
   // Slot points are in the batch's box: orient_slots_ may use its exact small-integer path.
@@ -187,7 +221,7 @@ Location Triangulation3::locate_(const Point3& p, Index hint, bool slot_point) c
       __builtin_prefetch(&cell_mark_[n]);
     }
     const int start = int(xorshift(rng_) & 3u);
-    int zeros = 0, zk[4] = {-1, -1, -1, -1};
+    int zero_mask = 0;  // bit k: the orientation with vertex k replaced by p is zero
     bool moved = false;
     for (int i = 0; i < 4; ++i) {
       const int k = (start + i) & 3;
@@ -208,30 +242,11 @@ Location Triangulation3::locate_(const Point3& p, Index hint, bool slot_point) c
         moved = true;
         break;
       }
-      if (o == Sign::ZERO) zk[zeros++] = k;
+      if (o == Sign::ZERO) zero_mask |= 1 << k;
     }
     if (moved) continue;
     loc.cell = c;
-    if (zeros == 0) {
-      loc.type = LocateType::in_cell;
-    } else if (zeros == 1) {
-      loc.type = LocateType::on_facet;
-      loc.li = zk[0];
-    } else {
-      // The vertices not opposite a zero facet are those of the edge (2 zeros) or the vertex (3).
-      int rest[4], nr = 0;
-      for (int k = 0; k < 4; ++k)
-        if (k != zk[0] && k != zk[1] && k != zk[2]) rest[nr++] = k;
-      if (zeros == 2) {
-        loc.type = LocateType::on_edge;
-        loc.li = rest[0];
-        loc.lj = rest[1];
-      } else {
-        TESSERA_ASSERT_MSG(zeros == 3, "Triangulation3::locate: flat cell");
-        loc.type = LocateType::on_vertex;
-        loc.li = rest[0];
-      }
-    }
+    set_location_type(loc, unsigned(zero_mask));
     return loc;
   }
 }

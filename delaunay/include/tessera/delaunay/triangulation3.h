@@ -433,12 +433,16 @@ class Triangulation3 {
 
   /// Visibility walk (triangulation3_locate.cpp).
   /// `slot_point`: p is the point of a vertex slot (then, during a batch, the static orient3d
-  /// bound may certify the inexact walk's last cell and the exact walk is skipped).
+  /// bound may certify the inexact walk's last cell, and in a small-integer batch its exact
+  /// orientations may place p in it, and the exact walk is skipped).
   Location locate_(const Point3& p, Index hint, bool slot_point = false) const;
   /// Plain-double walk from c; with cert_eps > 0, *certified tells whether the four
   /// orientations of the returned cell exceed cert_eps (p strictly inside, certified).
-  Index walk_inexact_(const Point3& p, Index c, double cert_eps = 0,
-                      bool* certified = nullptr) const;
+  /// *signs (optional): when the walk stopped in a finite cell seeing no facet from outside
+  /// (but the one it came through), bit k of the four orientations with vertex k replaced by p
+  /// that are negative, bit 4 + k of the positive ones; else 0.
+  Index walk_inexact_(const Point3& p, Index c, double cert_eps = 0, bool* certified = nullptr,
+                      unsigned* signs = nullptr) const;
   Index random_cell_hint_() const;
   /// orient3d with the in-line filter of triangulation3_filters.h and the kernel fallback.
   Sign orient_(const Point3& a, const Point3& b, const Point3& c, const Point3& d) const;
