@@ -51,6 +51,14 @@ void advise_huge_pages(const Vector& v, std::size_t from, std::size_t to,
   if (to > from) advise_huge_pages_bytes(v.data(), from * sizeof(T), to * sizeof(T), min_bytes);
 }
 
+/// `end` (an address, or a byte count from a 2 MiB-aligned start) moved to the end of its huge
+/// page when at least 3/4 of that page lies before it, else `end` itself: the rule of
+/// advise_huge_pages_filled() and reserve_huge_pages().
+constexpr std::uintptr_t filled_huge_page_end(std::uintptr_t end) {
+  return (end & (kHugePageBytes - 1)) >= kHugePageBytes / 4 * 3 ? (end | (kHugePageBytes - 1)) + 1
+                                                                 : end;
+}
+
 /// advise_huge_pages() on elements [from, to) of `v`, which the caller fills up to `to`, with
 /// the last, partly filled huge page too when at least 3/4 of it is filled (and it is within the
 /// capacity): then at most 512 KiB of it is resident unused, against at least 384 page faults of
@@ -61,11 +69,8 @@ void advise_huge_pages_filled(const Vector& v, std::size_t from, std::size_t to,
                               std::size_t min_bytes = kHugePageBytes) {
   using T = typename Vector::value_type;
   const std::uintptr_t b = reinterpret_cast<std::uintptr_t>(v.data());
-  const std::uintptr_t end = b + to * sizeof(T);
-  std::size_t hi = to;
-  if ((end & (kHugePageBytes - 1)) >= kHugePageBytes / 4 * 3)
-    hi = std::size_t(((end | (kHugePageBytes - 1)) + 1 - b + sizeof(T) - 1) / sizeof(T));
-  advise_huge_pages(v, from, hi, min_bytes);
+  const std::uintptr_t end = filled_huge_page_end(b + to * sizeof(T));
+  advise_huge_pages(v, from, std::size_t((end - b + sizeof(T) - 1) / sizeof(T)), min_bytes);
 }
 
 /// Reserves room for n elements in `v` (a HugePageVector: blocks of at least 2 MiB start on a
@@ -76,9 +81,8 @@ template <class Vector>
 void reserve_huge_pages(Vector& v, std::size_t n) {
   using T = typename Vector::value_type;
   const std::size_t bytes = n * sizeof(T);
-  std::size_t cap = n;
-  if (bytes >= kHugePageBytes && (bytes & (kHugePageBytes - 1)) >= kHugePageBytes / 4 * 3)
-    cap = (((bytes | (kHugePageBytes - 1)) + 1) + sizeof(T) - 1) / sizeof(T);
+  const std::size_t cap =
+      bytes >= kHugePageBytes ? (filled_huge_page_end(bytes) + sizeof(T) - 1) / sizeof(T) : n;
   if (v.capacity() >= n) {  // (no reallocation for the rounding alone)
     advise_huge_pages_filled(v, v.size(), n);
     return;
