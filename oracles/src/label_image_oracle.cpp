@@ -60,7 +60,10 @@ LabelImageOracle::LabelImageOracle(LabelImage image, const LabelImageOptions& op
   // Compact copy for the lookups (a quarter or half of the memory traffic of int32 labels).
   if (labels_.back() < 256) lab8_.assign(image_.labels.begin(), image_.labels.end());
   else lab16_.assign(image_.labels.begin(), image_.labels.end());
-  for (std::size_t i = 0; i < 3; ++i) inv_spacing_[i] = 1.0 / image_.spacing[i];
+  for (std::size_t i = 0; i < 3; ++i) {
+    inv_spacing_[i] = 1.0 / image_.spacing[i];
+    dims_d_[i] = double(d[i]);
+  }
   for (std::size_t i = 0; i < 3; ++i) {
     box_.lo[i] = face_coord(i, 0.0);
     box_.hi[i] = face_coord(i, double(d[i]));

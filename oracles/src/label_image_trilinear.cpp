@@ -7,6 +7,10 @@
 #include <cstring>
 #include <optional>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "tessera/oracles/label_image_oracle.h"
 
 namespace tessera::oracles {
@@ -53,25 +57,65 @@ inline int mixed_label(const int l[8], const double w[8]) {
   return (wb > wa || (wb == wa && lb < l[0])) ? lb : l[0];
 }
 
+// The label at fractions f of a cell whose 8 corner labels are not all one (or that is not
+// interior): out of line, so that the uniform cells' path needs no frame.
+[[gnu::noinline]] int weighted_label(const int l[8], const double f[3]) {
+  double w[8];
+  const double gx[2] = {1.0 - f[0], f[0]}, gy[2] = {1.0 - f[1], f[1]}, gz[2] = {1.0 - f[2], f[2]};
+  for (int c = 0; c < 8; ++c) w[c] = gx[c & 1] * gy[(c >> 1) & 1] * gz[(c >> 2) & 1];
+  return mixed_label(l, w);
+}
+
+// weighted_label() of the corner labels packed one byte each in x (corner c in byte c).
+[[gnu::noinline]] int weighted_label_bytes(std::uint64_t x, const double f[3]) {
+  int l[8];
+  for (int c = 0; c < 8; ++c) l[c] = int((x >> (8 * c)) & 0xff);
+  return weighted_label(l, f);
+}
+
 }  // namespace
 
-template <class T>
-int LabelImageOracle::trilinear_label_in(const T* lab, const Point3& p) const {
-  long i0[3];
-  double f[3];
+[[gnu::always_inline]] inline bool LabelImageOracle::cell_of(const Point3& p, long i0[3],
+                                                             double f[3]) const {
+  // Voxel centres at integers: u = (p - origin) / spacing as a product by the reciprocal, and a
+  // floor by truncation (libm's floor, no SSE4.1 in the baseline ISA, and the division were the
+  // critical path). x and y in one SSE2 register: the same correctly rounded operations as the
+  // scalar z, lane by lane (|u| < 2^21, so truncation to 32 bits is exact).
+#if defined(__SSE2__)
+  const __m128d uxy = _mm_mul_pd(_mm_sub_pd(_mm_loadu_pd(&p.x), _mm_loadu_pd(image_.origin.data())),
+                                 _mm_loadu_pd(inv_spacing_));
+  const double uz = (p.z - image_.origin[2]) * inv_spacing_[2];
+  const __m128d in = _mm_and_pd(_mm_cmpgt_pd(uxy, _mm_set1_pd(-1.0)),
+                                _mm_cmplt_pd(uxy, _mm_loadu_pd(dims_d_)));
+  if (_mm_movemask_pd(in) != 3 || !(uz > -1.0 && uz < dims_d_[2])) return false;  // and NaN
+  const __m128d txy = _mm_cvtepi32_pd(_mm_cvttpd_epi32(uxy));
+  const __m128d ixy = _mm_sub_pd(txy, _mm_and_pd(_mm_cmpgt_pd(txy, uxy), _mm_set1_pd(1.0)));
+  _mm_storeu_pd(f, _mm_sub_pd(uxy, ixy));
+  const __m128i ij = _mm_cvttpd_epi32(ixy);
+  i0[0] = _mm_cvtsi128_si32(ij);
+  i0[1] = _mm_cvtsi128_si32(_mm_shuffle_epi32(ij, 1));
+  const long tz = long(uz);
+  i0[2] = tz - long(double(tz) > uz);
+  f[2] = uz - double(i0[2]);
+#else
   for (std::size_t i = 0; i < 3; ++i) {
-    // Voxel centres at integers. A product by the reciprocal spacing and a floor by truncation:
-    // the division and libm's floor (no SSE4.1 in the baseline ISA) were the critical path.
     const double u = (p[i] - image_.origin[i]) * inv_spacing_[i];
-    if (!(u > -1.0 && u < double(image_.dims[i]))) return 0;  // also rejects NaN
+    if (!(u > -1.0 && u < dims_d_[i])) return false;  // also rejects NaN
     const long t = long(u);
     i0[i] = t - long(double(t) > u);
     f[i] = u - double(i0[i]);
   }
+#endif
+  return true;
+}
+
+template <class T>
+int LabelImageOracle::cell_label(const T* lab, const long i0[3], const double f[3]) const {
   const auto& dm = image_.dims;
+  // i0 >= 0 and i0 + 1 < dims on every axis, as unsigned comparisons (i0 >= -1 by cell_of).
+  const bool interior = std::size_t(i0[0]) < dm[0] - 1 && std::size_t(i0[1]) < dm[1] - 1 &&
+                        std::size_t(i0[2]) < dm[2] - 1;
   int l[8];
-  const bool interior = i0[0] >= 0 && i0[1] >= 0 && i0[2] >= 0 && i0[0] + 1 < long(dm[0]) &&
-                        i0[1] + 1 < long(dm[1]) && i0[2] + 1 < long(dm[2]);
   if (interior) {
     // Interior cells (the common case): the eight corner labels by strides.
     const std::size_t sy = dm[0], sz = dm[0] * dm[1];
@@ -88,7 +132,7 @@ int LabelImageOracle::trilinear_label_in(const T* lab, const Point3& p) const {
                               std::uint64_t(r[2]) << 32 | std::uint64_t(r[3]) << 48;
       const std::uint64_t l0 = x & 0xff;
       if (x == l0 * 0x0101010101010101ULL) return int(l0);  // one label, no weights
-      for (int c = 0; c < 8; ++c) l[c] = int((x >> (8 * c)) & 0xff);
+      return weighted_label_bytes(x, f);
     } else {
       l[0] = v[0], l[1] = v[1], l[2] = v[sy], l[3] = v[sy + 1];
       l[4] = v[sz], l[5] = v[sz + 1], l[6] = v[sz + sy], l[7] = v[sz + sy + 1];
@@ -107,42 +151,57 @@ int LabelImageOracle::trilinear_label_in(const T* lab, const Point3& p) const {
       l[c] = in ? int(lab[image_.index(std::size_t(idx[0]), std::size_t(idx[1]), std::size_t(idx[2]))]) : 0;
     }
   }
-  double w[8];
-  const double gx[2] = {1.0 - f[0], f[0]}, gy[2] = {1.0 - f[1], f[1]}, gz[2] = {1.0 - f[2], f[2]};
-  for (int c = 0; c < 8; ++c) w[c] = gx[c & 1] * gy[(c >> 1) & 1] * gz[(c >> 2) & 1];
-  return mixed_label(l, w);
+  return weighted_label(l, f);
+}
+
+template <class T>
+int LabelImageOracle::trilinear_label_in(const T* lab, const Point3& p) const {
+  long i0[3];
+  double f[3];
+  return cell_of(p, i0, f) ? cell_label(lab, i0, f) : 0;
 }
 
 int LabelImageOracle::trilinear_label(const Point3& p) const {
   return lab8_.empty() ? trilinear_label_in(lab16_.data(), p) : trilinear_label_in(lab8_.data(), p);
 }
 
-
 std::size_t LabelImageOracle::sampled_walk(const Point3& a, const Point3& b, Intersection* out,
                                            std::size_t capacity, bool count_all) const {
+  return lab8_.empty() ? sampled_walk_in(lab16_.data(), a, b, out, capacity, count_all)
+                       : sampled_walk_in(lab8_.data(), a, b, out, capacity, count_all);
+}
+
+template <class T>
+std::size_t LabelImageOracle::sampled_walk_in(const T* lab, const Point3& a, const Point3& b,
+                                              Intersection* out, std::size_t capacity,
+                                              bool count_all) const {
   const Point3 d = b - a;
   const double len = norm(d);
   if (!(len > 0)) return 0;
   // Outside the box every label is 0: sample only the part inside (and the end b).
   const auto span = clip_to_box(a, b, box_, 0.0, 1.0);
   if (!span) return 0;
+  const double t0 = span->first, t1 = span->second;
   double voxels = 0;  // length of the clipped part in voxel units (largest axis)
   for (std::size_t i = 0; i < 3; ++i)
-    voxels = std::max(voxels, std::abs(d[i]) * (span->second - span->first) / image_.spacing[i]);
+    voxels = std::max(voxels, std::abs(d[i]) * (t1 - t0) / image_.spacing[i]);
   const long steps = std::max(1L, long(std::ceil(2.0 * voxels)));
   const double tol = accuracy() / len;  // bisection stops at this parameter width
   std::size_t found = 0;
   double prev_t = 0.0;
-  int prev_l = label(a);
+  int prev_l = trilinear_label_in(lab, a);
   auto at = [&](double t) { return t == 1.0 ? b : a + t * d; };
+  // Sample s: t0, steps - 1 points evenly between, t1, then b.
+  auto sample_t = [&](long s) {
+    return s == 0 ? t0 : s <= steps ? t0 + (t1 - t0) * double(s) / double(steps) : 1.0;
+  };
   for (long s = 0; s <= steps + 1; ++s) {
-    double t;
-    if (s == 0) t = span->first;
-    else if (s <= steps) t = span->first + (span->second - span->first) * double(s) / double(steps);
-    else t = 1.0;
+    const double t = sample_t(s);
     if (t <= prev_t && s > 0) continue;
     if (t == 0.0) continue;  // a itself (the segment starts inside the box): prev_l
-    int l = label(at(t));
+    long i0[3];
+    double f[3];
+    const int l = cell_of(at(t), i0, f) ? cell_label(lab, i0, f) : 0;
     while (l != prev_l) {
       // label(lo) == prev_l, label(hi) != prev_l.
       double lo = prev_t, hi = t;
@@ -169,13 +228,10 @@ std::size_t LabelImageOracle::sampled_walk(const Point3& a, const Point3& b, Int
 
 bool LabelImageOracle::two_label_cell(const Point3& p, TwoLabelCell& cell) const {
   const auto& dm = image_.dims;
-  for (std::size_t i = 0; i < 3; ++i) {
-    const double u = (p[i] - image_.origin[i]) * inv_spacing_[i];
-    if (!(u > -1.0 && u < double(dm[i]))) return false;
-    const long t = long(u);
-    cell.i0[i] = t - long(double(t) > u);
+  double f[3];
+  if (!cell_of(p, cell.i0, f)) return false;
+  for (std::size_t i = 0; i < 3; ++i)
     if (cell.i0[i] < 0 || cell.i0[i] + 1 >= long(dm[i])) return false;  // interior cells only
-  }
   const std::size_t sy = dm[0], sz = dm[0] * dm[1];
   const std::size_t v =
       image_.index(std::size_t(cell.i0[0]), std::size_t(cell.i0[1]), std::size_t(cell.i0[2]));
@@ -193,14 +249,10 @@ bool LabelImageOracle::two_label_cell(const Point3& p, TwoLabelCell& cell) const
 }
 
 bool LabelImageOracle::cell_margin(const TwoLabelCell& cell, const Point3& p, double& margin) const {
+  long i0[3];
   double f[3];
-  for (std::size_t i = 0; i < 3; ++i) {
-    const double u = (p[i] - image_.origin[i]) * inv_spacing_[i];
-    if (!(u > -1.0 && u < double(image_.dims[i]))) return false;
-    const long t = long(u);
-    if (t - long(double(t) > u) != cell.i0[i]) return false;
-    f[i] = u - double(cell.i0[i]);
-  }
+  if (!cell_of(p, i0, f) || i0[0] != cell.i0[0] || i0[1] != cell.i0[1] || i0[2] != cell.i0[2])
+    return false;
   // The weights and sums of trilinear_label_in / mixed_label, in the same order.
   const double gx[2] = {1.0 - f[0], f[0]}, gy[2] = {1.0 - f[1], f[1]}, gz[2] = {1.0 - f[2], f[2]};
   double wa = 0.0, wb = 0.0;
@@ -224,16 +276,31 @@ std::optional<double> LabelImageOracle::margin_root(const TwoLabelCell& cell, co
     F[i] = (p[i] - image_.origin[i]) * inv_spacing_[i] - double(cell.i0[i]);
     D[i] = d[i] * inv_spacing_[i];
   }
+  // The factor a0 + a1 s of axis i for a corner whose bit i is 0 or 1.
+  const double A0[3][2] = {{1.0 - F[0], F[0]}, {1.0 - F[1], F[1]}, {1.0 - F[2], F[2]}};
+  const double A1[3][2] = {{-D[0], D[0]}, {-D[1], D[1]}, {-D[2], D[2]}};
+  // q *= a0 + a1 s (q of degree <= 3).
+  auto times = [](double q[4], double a0, double a1) {
+    for (int m = 3; m >= 1; --m) q[m] = q[m] * a0 + q[m - 1] * a1;
+    q[0] *= a0;
+  };
+  // Corner k's weight polynomial (-1 for la's corners) is the product of its axis factors in
+  // axis order; corners that agree in bits 0 (and 1) share the product so far, taken once from
+  // +1 and signed at the end. Negation commutes with every rounding, so each term is the one of
+  // the corner-by-corner product, up to the sign of an exact zero (which nothing below tells).
+  double q0[2][4] = {{1, 0, 0, 0}, {1, 0, 0, 0}}, q01[4][4];
+  for (int b = 0; b < 2; ++b) times(q0[b], A0[0][b], A1[0][b]);
+  for (int j = 0; j < 4; ++j) {
+    std::copy(q0[j & 1], q0[j & 1] + 4, q01[j]);
+    times(q01[j], A0[1][j >> 1], A1[1][j >> 1]);
+  }
   double c[4] = {0, 0, 0, 0};  // margin(s) = c0 + c1 s + c2 s^2 + c3 s^3
   for (int k = 0; k < 8; ++k) {
-    double q[4] = {cell.l[k] == cell.la ? -1.0 : 1.0, 0, 0, 0};
-    for (std::size_t i = 0; i < 3; ++i) {
-      const bool bit = (k >> i) & 1;
-      const double a0 = bit ? F[i] : 1.0 - F[i], a1 = bit ? D[i] : -D[i];
-      for (int m = 3; m >= 1; --m) q[m] = q[m] * a0 + q[m - 1] * a1;
-      q[0] *= a0;
-    }
-    for (int m = 0; m < 4; ++m) c[m] += q[m];
+    double q[4];
+    std::copy(q01[k & 3], q01[k & 3] + 4, q);
+    times(q, A0[2][k >> 2], A1[2][k >> 2]);
+    const bool a_corner = cell.l[k] == cell.la;
+    for (int m = 0; m < 4; ++m) c[m] += a_corner ? -q[m] : q[m];
   }
   auto poly = [&](double x) { return ((c[3] * x + c[2]) * x + c[1]) * x + c[0]; };
   auto slope = [&](double x) { return (3.0 * c[3] * x + 2.0 * c[2]) * x + c[1]; };
@@ -260,18 +327,32 @@ std::optional<double> LabelImageOracle::margin_root(const TwoLabelCell& cell, co
 void LabelImageOracle::refine_change(const Point3& a, const Point3& d, const Point3& b, int l_lo,
                                      double tol, double& lo, double& hi, int& l_hi) const {
   auto at = [&](double t) { return t == 1.0 ? b : a + t * d; };
+  // `cell` is the two-label cell of the last lo looked at, when have_cell: two_label_cell and the
+  // label there are functions of the cell alone, so a point in it needs only cell_margin. What is
+  // known of lo and hi against it: -1 nothing, 0 outside it, 1 inside with margin g_lo / g_hi.
   TwoLabelCell cell;
+  bool have_cell = false;
+  int lo_in = -1, hi_in = -1;
+  double g_lo = 0, g_hi = 0;
+  auto label_of = [&](double g) {
+    return (g > 0 || (g == 0 && cell.lb < cell.la)) ? cell.lb : cell.la;
+  };
+  auto locate = [&](double t, int& in, double& g) {
+    in = have_cell && cell_margin(cell, at(t), g) ? 1 : 0;
+  };
   for (int it = 0; it < 80 && hi - lo > tol; ++it) {
     // Both ends in one interior cell of two labels: the label there is the sign of the margin
     // g = wb - wa (a cubic along the segment), so the crossing is a root of g. Illinois regula
     // falsi on g (with a bisection when three steps do not halve the bracket) replaces the
     // bisection; every tested point's label is still exactly label(at(t)).
-    double g_lo, g_hi;
-    if (two_label_cell(at(lo), cell) && cell_margin(cell, at(lo), g_lo) &&
-        cell_margin(cell, at(hi), g_hi)) {
-      auto label_of = [&](double g) {
-        return (g > 0 || (g == 0 && cell.lb < cell.la)) ? cell.lb : cell.la;
-      };
+    if (lo_in < 0) locate(lo, lo_in, g_lo);
+    if (lo_in == 0) {  // the cell of lo, anew
+      have_cell = two_label_cell(at(lo), cell);
+      locate(lo, lo_in, g_lo);
+      hi_in = -1;
+    }
+    if (lo_in == 1 && hi_in < 0) locate(hi, hi_in, g_hi);
+    if (lo_in == 1 && hi_in == 1) {
       if (label_of(g_lo) == l_lo && label_of(g_hi) == l_hi) {
         // First the margin's cubic along the segment (cell coordinates linear in t): its root
         // by bisection on the polynomial, then the bracket of width tol / 2 around it checked
@@ -323,15 +404,24 @@ void LabelImageOracle::refine_change(const Point3& a, const Point3& d, const Poi
           }
         }
         if (!(hi - lo > tol) || it >= 80) return;
+        lo_in = hi_in = -1;  // g_lo / g_hi were scaled (Illinois): margins to compute again
       }
     }
     const double mid = 0.5 * (lo + hi);
     if (!(mid > lo && mid < hi)) return;
-    const int lm = label(at(mid));
+    // The label at mid: from the margin when mid is in the two-label cell (the same value).
+    int mid_in;
+    double g_mid = 0;
+    locate(mid, mid_in, g_mid);
+    const int lm = mid_in ? label_of(g_mid) : trilinear_label(at(mid));
     if (lm == l_lo) {
       lo = mid;
+      lo_in = mid_in;
+      g_lo = g_mid;
     } else {
       hi = mid;
+      hi_in = mid_in;
+      g_hi = g_mid;
       l_hi = lm;
     }
   }

@@ -97,6 +97,10 @@ class LabelImageOracle final : public Oracle {
   /// The Trilinear counterpart of walk(): half-voxel sampling and bisection.
   std::size_t sampled_walk(const Point3& a, const Point3& b, Intersection* out,
                            std::size_t capacity, bool count_all) const;
+  /// sampled_walk() on the compact labels `lab`.
+  template <class T>
+  std::size_t sampled_walk_in(const T* lab, const Point3& a, const Point3& b, Intersection* out,
+                              std::size_t capacity, bool count_all) const;
   int nearest_label(const Point3& p) const;
   /// Coordinate along axis ax of the lower face of voxel i (i may be dims[ax]: the upper border).
   /// The one formula for every point placed on a voxel face (walk crossings, initial points):
@@ -131,6 +135,12 @@ class LabelImageOracle final : public Oracle {
                      double& lo, double& hi, int& l_hi) const;
   template <class T>
   int trilinear_label_in(const T* lab, const Point3& p) const;
+  /// The voxel cell of p (between the voxel centres i0 and i0 + 1 on each axis) and p's
+  /// fractions f in it; false when p is outside (-1, dims) on some axis (label 0), or NaN.
+  bool cell_of(const Point3& p, long i0[3], double f[3]) const;
+  /// The trilinear label in cell i0 (from cell_of) at fractions f.
+  template <class T>
+  int cell_label(const T* lab, const long i0[3], const double f[3]) const;
   /// Label of voxel number idx (x fastest) from the compact copy.
   int voxel(std::size_t idx) const { return lab8_.empty() ? int(lab16_[idx]) : int(lab8_[idx]); }
 
@@ -139,6 +149,7 @@ class LabelImageOracle final : public Oracle {
   Box3 box_;
   Sphere3 sphere_;
   double inv_spacing_[3] = {1, 1, 1};  ///< 1 / spacing (trilinear label)
+  double dims_d_[3] = {0, 0, 0};       ///< dims as doubles (trilinear label)
   std::vector<int> labels_;
   std::vector<std::uint8_t> lab8_;    ///< the labels as bytes when all are < 256, else empty
   std::vector<std::uint16_t> lab16_;  ///< else as 16 bits (labels <= 46340)
