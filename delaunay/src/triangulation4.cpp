@@ -89,13 +89,13 @@ void Triangulation4::check_input(std::span<const Point4> points,
 }
 
 void Triangulation4::check_size(std::size_t more) const {
-  // Cell numbers stay below kMaxCells4 = 2^28 (anatomy4.h), and random points make about 31
-  // cells per vertex: inputs that would come near it are refused here, before anything changes
-  // (one that still reaches it, with many more cells per vertex, stops at new_cell()'s check).
-  // This also keeps vertex numbers below 2^31, read as signed by the conflict search.
+  // Cell numbers stay below kMaxCells4 = floor(2^31 / 5) (anatomy4.h), and random points make
+  // about 31 cells per vertex: inputs that would come near it are refused here, before anything
+  // changes (one that still reaches it, with many more cells per vertex, stops at new_cell()'s
+  // check). This also keeps vertex numbers below 2^31, read as signed by the conflict search.
   if (pts_.size() + more > kMaxPoints)
     throw InvalidInput("Triangulation4::insert: more than " + std::to_string(kMaxPoints) +
-                       " points (cell numbers must stay below 2^28)");
+                       " points (cell numbers must stay below 2^31 / 5)");
 }
 
 Index Triangulation4::append_vertex(const Point4& p, double w, Index ext) {
@@ -155,7 +155,7 @@ Index Triangulation4::new_cell() {
     return c;
   }
   const Index c = Index(cells_.size() / 10);
-  // Neighbour references 8 * c + f stay below 2^31 (the conflict search marks use the top bit).
+  // Neighbour references 5 * c + f stay below 2^31 (the conflict search marks use the top bit).
   TESSERA_ASSERT_MSG(c < Index(kMaxCells4), "Triangulation4: cell index overflow");
   if (cells_.size() == cells_.capacity()) {
     // Grow by a quarter rather than doubling: this array is most of the memory.
@@ -168,7 +168,7 @@ Index Triangulation4::new_cell() {
 
 void Triangulation4::append_cells(std::size_t k, Index* out) {
   const std::size_t c0 = cells_.size() / 10;
-  // Neighbour references 8 * c + f stay below 2^31 (the conflict search marks use the top bit).
+  // Neighbour references 5 * c + f stay below 2^31 (the conflict search marks use the top bit).
   TESSERA_ASSERT_MSG(c0 + k <= kMaxCells4, "Triangulation4: cell index overflow");
   if (cells_.size() + 10 * k > cells_.capacity()) {
     // Grow by a quarter rather than doubling: this array is most of the memory.

@@ -113,8 +113,8 @@ inline void cell_ridges(const Index* l, int f, Ridge out[4]) {
   }
 }
 
-/// The facet reference 8 c + f of the neighbour slot 10 c + 5 + f.
-inline Index facet_of_slot(Index s) { return s - 2 * (s / 10) - 5; }
+/// The facet reference 5 c + f of the neighbour slot 10 c + 5 + f.
+inline Index facet_of_slot(Index s) { return s - 5 * (s / 10) - 5; }
 
 }  // namespace
 
@@ -156,7 +156,7 @@ void Triangulation4::glue_by_cube(Index nl) {
 void Triangulation4::glue_by_buckets(Index nl) {
   const std::size_t nb = num_boundary_;
   Index* const cells = cells_.data();
-  const Index* const bq = boundary_.data();
+  const Index* const bq = boundary_.data();  // 8 k + f (triangulation4_insert.cpp)
   const Index* const ids = created_.data();
   const std::size_t stride = detail::glue_stride(nb);
   const Index* const lid = glue_scratch_.data();  // lid[r * stride + i]
@@ -174,7 +174,7 @@ void Triangulation4::glue_by_buckets(Index nl) {
   Index* const bucket = glue_bucket_.data();
   for (std::size_t k = 0; k < 4 * std::size_t(nl); ++k) count[k] = 0;
   for (std::size_t i = 0; i < nb; ++i) {
-    const int f = facet_index4(bq[i]);
+    const int f = int(bq[i] & 7u);
     const Index base = 10 * ids[i] + 5;
     Ridge rd[4];
     const Index l[4] = {lid[i], lid[stride + i], lid[2 * stride + i], lid[3 * stride + i]};
@@ -222,22 +222,23 @@ void Triangulation4::glue_by_walks() {
     cv[5] &= ~kFlag;
     cv[6] &= ~kFlag;
   }
-  const Index* const bq = boundary_.data();
+  const Index* const bq = boundary_.data();  // 8 k + f: facet f of conflict_[k]
+  const Index* const cq = conflict_.data();
   const Index* const ids = created_.data();
   for (std::size_t i = 0; i < nb; ++i) {
-    const int f = facet_index4(bq[i]);
+    const int f = int(bq[i] & 7u);
     Index* p = cells + 10 * std::size_t(ids[i]);
     for (int j = 0; j < 5; ++j)
       if (j != f) p[5 + j] = NONE;
-    cells[10 * std::size_t(facet_cell4(bq[i])) + 5 + f] = kFlag | Index(i);
+    cells[10 * std::size_t(cq[bq[i] >> 3]) + 5 + f] = kFlag | Index(i);
   }
   for (std::size_t i = 0; i < nb; ++i) {
     const Index nc = ids[i];
-    const int f = facet_index4(bq[i]);
+    const int f = int(bq[i] & 7u);
     Index* p = cells + 10 * std::size_t(nc);
     for (int j = 0; j < 5; ++j) {
       if (j == f || p[5 + j] != NONE) continue;
-      Index c = facet_cell4(bq[i]);
+      Index c = cq[bq[i] >> 3];
       int a = f, e = j;  // a: side we entered through, e: side we leave through
       for (;;) {
         const Index* cv = cells + 10 * std::size_t(c);

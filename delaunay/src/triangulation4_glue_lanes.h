@@ -40,10 +40,11 @@ inline constexpr std::size_t glue_stride(std::size_t nb) {
 
 /// For new cells i < n (inputs readable, outputs writable up to n rounded up to kGlueLanes):
 /// lid[r * stride + i] (r < 4) the local id (< 2^10) of the cell's boundary vertex at position
-/// kOthers[f][r], facets[i] its boundary facet (a neighbour reference, anatomy4.h: facet f =
-/// facets[i] & 7), ids[i] the new cell. Writes for its ridge k (the triangle without
-/// the k-th smallest local id), at k * stride + i: entry = 2 rank + sign, ref = 8 ids[i] + j and
-/// slot = 10 ids[i] + 5 + j, j the cell's facet through v and that triangle.
+/// kOthers[f][r], facets[i] its boundary facet (8 k + f, Triangulation4::boundary_: facet f =
+/// facets[i] & 7), ids[i] the new cell. Writes for its ridge k (the triangle without the k-th
+/// smallest local id), at k * stride + i: entry = 2 rank + sign, ref = 5 ids[i] + j (the
+/// neighbour reference, anatomy4.h) and slot = 10 ids[i] + 5 + j, j the cell's facet through v
+/// and that triangle.
 using GlueRidges4 = void (*)(const Index* lid, const Index* facets, const Index* ids, std::size_t n,
                              std::size_t stride, Index* entry, Index* ref, Index* slot);
 
@@ -88,7 +89,7 @@ inline void glue_ridges(const Index* lid, const Index* facets, const Index* ids,
   for (std::size_t i = 0; i < n; i += K) {
     const U l0 = load(lid + i), l1 = load(lid + stride + i), l2 = load(lid + 2 * stride + i),
             l3 = load(lid + 3 * stride + i);
-    const U f = load(facets + i) & 7u, id = load(ids + i);  // facet_index4
+    const U f = load(facets + i) & 7u, id = load(ids + i);
     // Inversions of (l0 l1 l2 l3): each true comparison is a mask of -1.
     const U ninv = U((l0 > l1) + (l0 > l2) + (l0 > l3) + (l1 > l2) + (l1 > l3) + (l2 > l3));
     const U odd0 = (one + f - ninv) & one;
@@ -104,14 +105,14 @@ inline void glue_ridges(const Index* lid, const Index* facets, const Index* ids,
     const U c3d = c3(sd), c2c = c2(sc), c2b = c2(sb);
     const U rank[4] = {c3d + c2c + sb, c3d + c2c + sa, c3d + c2b + sa, c3(sc) + c2b + sa};
     const U t[4] = {t0, t1, t2, t3};
-    const U r8 = id << 3, s10 = id * 10u + 5u;
+    const U r5 = id * 5u, s10 = id * 10u + 5u;
     for (int k = 0; k < 4; ++k) {
       const U q = t[k] & 3u;
       const U j = q - U(q >= f);  // kOthers[f][q] = q + (q >= f)
       const U e = (rank[k] << 1) | (odd0 ^ (unsigned(k) & 1u));
       const std::size_t o = std::size_t(k) * stride + i;
       store(entry + o, e);
-      store(ref + o, r8 + j);
+      store(ref + o, r5 + j);
       store(slot + o, s10 + j);
     }
   }

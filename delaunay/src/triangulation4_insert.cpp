@@ -28,7 +28,7 @@ namespace {
 /// Marks of the conflict search, kept in the cell itself (no line of a separate array to wait
 /// for): the top bit of neighbour slot 0 says the cell was seen (queued for its test or tested),
 /// the top bit of neighbour slot 1 that it is in conflict. Neighbour references are below 2^31
-/// (cell indices below kMaxCells4 = 2^28, new_cell()), so these bits are free; they are set
+/// (cell indices below kMaxCells4 = 2^31 / 5, new_cell()), so these bits are free; they are set
 /// only during one insertion, on the conflict cells (freed at the end, their slots rewritten
 /// when reused) and on the cells tested outside (each behind a boundary facet, where
 /// star_conflicts() clears them). Slots read while marks are set are masked with kRefMask.
@@ -170,33 +170,33 @@ void Triangulation4::find_conflicts(Index c0, Index v) {
   Index pn[kBatch + 4];                          // pending cells
   double det[kBatch + 4];
   // The neighbours of queue entry k, decoded (and requested) as soon as it is queued: at
-  // neighbours_[5 k + f]. The queued cell gets its conflict mark here, where its slots are read
-  // anyway.
+  // neighbours_[8 k + f] (a shift to address, and 8 k + f names the facet in boundary_). The
+  // queued cell gets its conflict mark here, where its slots are read anyway.
   auto decode = [&](const Index* cq, Index* nbr, std::size_t from, std::size_t to) {
     for (std::size_t k = from; k < to; ++k) {
       Index* pv = cells + 10 * std::size_t(cq[k]);
-      Index s[5];
+      std::uint64_t s[5];  // (64-bit: no register copy before the multiply of facet_cell4)
       for (int f = 0; f < 5; ++f) s[f] = pv[5 + f];
-      pv[6] = s[1] | kMarkBit;
+      pv[6] = Index(s[1]) | kMarkBit;
       for (int f = 0; f < 5; ++f) {
         // The marks are in slots 0 and 1 only.
-        const std::size_t n = facet_cell4(f < 2 ? s[f] & kRefMask : s[f]);
-        nbr[5 * k + std::size_t(f)] = Index(n);
+        const std::size_t n = facet_cell4(Index(f < 2 ? s[f] & kRefMask : s[f]));
+        nbr[8 * k + std::size_t(f)] = Index(n);
         __builtin_prefetch(cells + 10 * n);
         __builtin_prefetch(cells + 10 * n + 9);
       }
     }
   };
-  room(neighbours_, 5 * (kBatch + 8));
+  room(neighbours_, 8 * (kBatch + 8));
   decode(conflict_.data(), neighbours_.data(), 0, 1);
   std::size_t nq = 1, i = 0;
   Index *cq = nullptr, *nbr = nullptr;
   std::size_t capq = 0, capn = 0;  // their sizes
   for (;;) {
     // Room for this round: the queue grows by < kBatch + 4.
-    if (nq + kBatch + 8 > capq || 5 * (nq + kBatch + 8) > capn) [[unlikely]] {
+    if (nq + kBatch + 8 > capq || 8 * (nq + kBatch + 8) > capn) [[unlikely]] {
       room(conflict_, nq + kBatch + 8);
-      room(neighbours_, 5 * (nq + kBatch + 8));
+      room(neighbours_, 8 * (nq + kBatch + 8));
       cq = conflict_.data();
       nbr = neighbours_.data();
       capq = conflict_.size();
@@ -206,7 +206,7 @@ void Triangulation4::find_conflicts(Index c0, Index v) {
     for (; i < nq && np < kBatch; ++i) {
       // No branch: unseen neighbours become pending (seen).
       Index ring[5];
-      for (int f = 0; f < 5; ++f) ring[f] = nbr[5 * i + std::size_t(f)];
+      for (int f = 0; f < 5; ++f) ring[f] = nbr[8 * i + std::size_t(f)];
       for (int f = 0; f < 5; ++f) {
         const Index n = ring[f];
         Index* const nv = cells + 10 * std::size_t(n);
@@ -261,17 +261,17 @@ void Triangulation4::find_conflicts(Index c0, Index v) {
     decode(cq, nbr, nq0, nq);
     tested += np;
   }
-  // The boundary facets: towards the neighbours without the conflict mark (the outside ones).
-  // At most 4 per cell but the first (which has none towards its finder); readable up to the
-  // gluing's lanes.
+  // The boundary facets 8 k + f (facet f of queue entry k): towards the neighbours without the
+  // conflict mark (the outside ones). At most 4 per cell but the first (which has none towards
+  // its finder); readable up to the gluing's lanes.
   room(boundary_, 4 * nq + 1 + detail::kGlueLanes);
   Index* const bq = boundary_.data();
   std::size_t nbf = 0;
   for (std::size_t k = 0; k < nq; ++k) {
-    const Index e0 = encode_facet4(cq[k], 0);
     for (int f = 0; f < 5; ++f) {
-      bq[nbf] = e0 + Index(f);
-      nbf += std::size_t(cells[10 * std::size_t(nbr[5 * k + std::size_t(f)]) + 6] >> 31) ^ 1u;
+      const std::size_t e = 8 * k + std::size_t(f);
+      bq[nbf] = Index(e);
+      nbf += std::size_t(cells[10 * std::size_t(nbr[e]) + 6] >> 31) ^ 1u;
     }
   }
   num_conflict_ = nq;
@@ -306,7 +306,8 @@ Index Triangulation4::star_conflicts(Index v) {
   // wrap-around: the infinite vertex NONE - 1 has slot 0, no test). The first occurrences (about
   // one in sixteen) take the only branch, which also links the vertex to that new cell (it lies
   // in it). Per-cell arrays in lanes (triangulation4_glue_lanes.h): lid[r * stride + i], the
-  // boundary facet of new cell i at boundary_[i] (readable up to the lanes too).
+  // boundary facet 8 k + f of new cell i at boundary_[i] (readable up to the lanes too). The
+  // conflict cell conflict_[k] and the cell behind, neighbours_[8 k + f], need no decoding.
   const std::size_t stride = detail::glue_stride(nb);
   if (glue_scratch_.size() < 4 * stride) glue_scratch_.resize(4 * stride);
   if (vertex_tag_.size() < pts_.size() + 2) vertex_tag_.resize(pts_.size() + 2, 0);
@@ -321,6 +322,8 @@ Index Triangulation4::star_conflicts(Index v) {
   Index nl = 0;
   Index* const cells = cells_.data();  // after append_cells(), which may grow the array
   const Index* const bq = boundary_.data();
+  const Index* const cq = conflict_.data();
+  const Index* const nbr = neighbours_.data();
   const Index* const ids = created_.data();
   std::size_t ninf = 0;
   // Without an infinite conflict cell no new cell has the infinite vertex: that loop does not
@@ -328,18 +331,20 @@ Index Triangulation4::star_conflicts(Index v) {
   auto build = [&](auto with_infinite) {
     for (std::size_t i = 0; i < nb; ++i) {
       const Index nc = ids[i];
-      const Index c = facet_cell4(bq[i]);
-      const int f = facet_index4(bq[i]);
+      const Index b = bq[i];
+      const std::size_t f = b & 7u;
       Index* p = cells + 10 * std::size_t(nc);
-      const Index* cv = cells + 10 * std::size_t(c);
+      const Index* cv = cells + 10 * std::size_t(cq[b >> 3]);
       std::memcpy(p, cv, 5 * sizeof(Index));
       p[f] = v;
       const Index outer = cv[5 + f] & kRefMask;
       p[5 + f] = outer;
       // Every cell tested outside is behind some boundary facet: its seen mark is cleared here.
-      Index* const ov = cells + 10 * std::size_t(facet_cell4(outer));
-      ov[5] &= kRefMask;
-      ov[5 + facet_index4(outer)] = encode_facet4(nc, f);
+      // The cell behind is n = facet_cell4(outer), already decoded; its slot towards c is
+      // 10 n + 5 + (outer - 5 n).
+      const std::size_t n = nbr[b];
+      cells[10 * n + 5] &= kRefMask;
+      cells[std::size_t(outer) + 5 * n + 5] = encode_facet4(nc, int(f));
       const int* o4 = detail::kOthers[f];
       [[maybe_unused]] Index any = 0;  // OR of the four: the infinite vertex is the only
                                        // number >= 2^31

@@ -310,7 +310,7 @@ TEST_CASE("triangulation4: degenerate starts and degenerate inputs") {
     CHECK_THROWS_AS(c.insert(same), InvalidInput);
   }
   SUBCASE("more than kMaxPoints points -> InvalidInput, nothing changed") {
-    // Cell numbers must stay below 2^28 (8 * cell + facet references): the batch is refused
+    // Cell numbers must stay below 2^31 / 5 (5 * cell + facet references): the batch is refused
     // before anything changes, counting the points already in. (A 4-simplex and duplicates of
     // its vertices: without the bound the batch would be accepted, as duplicates.)
     std::vector<Point4> many(Triangulation4::kMaxPoints + 1);

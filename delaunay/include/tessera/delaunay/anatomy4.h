@@ -22,9 +22,10 @@
 /// - a cell c owns 10 consecutive Index slots: vertices v0..v4 then neighbours n0..n4
 ///   (40 bytes per cell; during an insertion the conflict search keeps its marks in the top bits
 ///   of n0 and n1, neighbour references being below 2^31);
-/// - neighbour n_f is the cell across facet f, encoded `8 * c' + f'` where f' is the facet of c'
-///   that we cross (the mirror facet): n_{f'}(c') == 8 * c + f always holds (a shift and a mask
-///   to decode; cell numbers are below kMaxCells4 = 2^28, so references are below 2^31);
+/// - neighbour n_f is the cell across facet f, encoded `5 * c' + f'` where f' is the facet of c'
+///   that we cross (the mirror facet): n_{f'}(c') == 5 * c + f always holds (decoded by a
+///   multiply-high division by 5; cell numbers are below kMaxCells4 = floor(2^31 / 5), so
+///   references are below 2^31 and neighbour slot numbers 10 c + 5 + f below 2^32);
 /// - one infinite vertex, INFINITE_VERTEX4, closes the triangulation: every hull facet has an
 ///   infinite cell behind it; a cell is infinite when one of its five vertices is infinite;
 /// - a free cell has v0 == NONE; free cell slots are kept on a stack (the free list), nothing is
@@ -56,14 +57,24 @@ namespace tessera::delaunay {
 /// The one infinite vertex of a Triangulation4 (not an index into the vertex arrays).
 inline constexpr Index INFINITE_VERTEX4 = NONE - 1;
 
-/// Cell numbers of a Triangulation4 are below this bound (neighbour references below 2^31).
-inline constexpr std::size_t kMaxCells4 = std::size_t(1) << 28;
+/// Cell numbers of a Triangulation4 are below this bound, floor(2^31 / 5) = 429496729: neighbour
+/// references 5 c + f are then at most 2^31 - 4 (their top bit is free for the conflict search's
+/// marks).
+inline constexpr std::size_t kMaxCells4 = (std::size_t(1) << 31) / 5;
 
-/// Neighbour reference `8 * cell + facet` (see the anatomy above).
-constexpr Index encode_facet4(Index cell, int facet) { return 8 * cell + Index(facet); }
-/// Cell of a neighbour reference.
-constexpr Index facet_cell4(Index ref) { return ref >> 3; }
+/// Neighbour reference `5 * cell + facet` (see the anatomy above).
+constexpr Index encode_facet4(Index cell, int facet) { return 5 * cell + Index(facet); }
+/// Cell of a neighbour reference: ref / 5 as a multiply-high by 0x66666667 = (2^33 + 3) / 5, exact
+/// for ref < 2^33 / 3 (the error 3 ref / (5 * 2^33) stays below 1/5), which covers every reference
+/// (< 2^31). The factor fits a 32-bit immediate (a three-operand multiply, no register copies),
+/// and the result is known to fit in 30 bits (no zero extension before it indexes the cells).
+constexpr Index facet_cell4(Index ref) {
+  return Index((std::uint64_t(ref) * 0x66666667u) >> 33);
+}
 /// Facet index (0..4) of a neighbour reference.
-constexpr int facet_index4(Index ref) { return int(ref & 7u); }
+constexpr int facet_index4(Index ref) { return int(ref - 5 * facet_cell4(ref)); }
+static_assert(facet_cell4(0x7fffffffu) == 0x7fffffffu / 5 && facet_index4(0x7fffffffu) == 2 &&
+              facet_cell4(2147483644u) == 429496728u && facet_index4(2147483644u) == 4 &&
+              facet_cell4(2863311530u) == 2863311530u / 5);
 
 }  // namespace tessera::delaunay

@@ -136,8 +136,8 @@ class SentinelArray {
 class Triangulation4 {
  public:
   /// Most points (all insert() calls together) a triangulation takes: kMaxCells4 / 32 (cell
-  /// numbers must stay below kMaxCells4 = 2^28, and random points make about 31 cells per
-  /// vertex), 8388608.
+  /// numbers must stay below kMaxCells4 = floor(2^31 / 5), and random points make about 31
+  /// cells per vertex), 13421772.
   static constexpr std::size_t kMaxPoints = kMaxCells4 / 32;
 
   /// An empty triangulation.
@@ -338,8 +338,10 @@ class Triangulation4 {
 
   // Scratch of one insertion (kept to reuse capacity).
   std::vector<Index> conflict_;  // conflict cells, in the order found (also the search queue)
-  std::vector<Index> neighbours_;  // per conflict_ entry: its five neighbour cells
-  std::vector<Index> boundary_;  // boundary facets 8 * conflict cell + facet, outside behind
+  std::vector<Index> neighbours_;  // per conflict_ entry k: its five neighbour cells, at 8 k + f
+  std::vector<Index> boundary_;  // boundary facets 8 k + f (< 2^32): facet f of conflict_[k],
+                                 // outside behind (neighbours_[8 k + f]); not a neighbour
+                                 // reference
   std::vector<Index> created_;   // new cell of boundary_[i]
   std::size_t num_conflict_ = 0, num_boundary_ = 0;  // used lengths of conflict_, boundary_
   std::size_t num_conflict_infinite_ = 0;           // conflict cells with the infinite vertex
