@@ -59,6 +59,11 @@ ThreadPredicateCounters* register_predicate_thread() {
   return b;
 }
 
+int count_first_call(PredicateId id, int answer) {
+  count(id, CounterKind::calls);
+  return answer;
+}
+
 }  // namespace detail
 
 const char* predicate_name(PredicateId id) {

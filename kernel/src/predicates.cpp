@@ -234,6 +234,7 @@ Sign perturbed_small_integers(const P* const (&p)[N], Orient&& orient) {
 namespace detail {
 
 Sign orient3d_slow(const Point3& a, const Point3& b, const Point3& c, const Point3& d) {
+  count_call(PredicateId::orient3d);
   count_exact(PredicateId::orient3d);
   const Point3* p[] = {&a, &b, &c, &d};
   if (small_integers(p, a, kIntOrient3d))

@@ -4,6 +4,7 @@
 // A filter may defer (return 0) but must never return a sign different from the exact one.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <random>
@@ -517,4 +518,28 @@ TEST_CASE("filter: orient3d has no range test: every column scale, underflow and
           " finite eps ", finite_eps, " worst |err|/eps ", b.worst);
   CHECK(t.decided > n / 10);
   CHECK(t.deferred > 0);
+}
+
+TEST_CASE("filter: orient3d_value's packed evaluation is the derivation's scalar order") {
+  // orient3d_value evaluates two products or minors per operation; each lane must be the
+  // rounding of the derivation's order, so det and eps are the scalar ones bit for bit.
+  Gen g(43);
+  for (int i = 0; i < 2000 * scale(); ++i) {
+    const double s = std::ldexp(1.0, int(g.rng() % 400) - 200);
+    const Point3 a = g.p3(s), b = g.p3(s), c = g.p3(s), d = g.p3(s);
+    const double bax = b.x - a.x, bay = b.y - a.y, baz = b.z - a.z;
+    const double cax = c.x - a.x, cay = c.y - a.y, caz = c.z - a.z;
+    const double dax = d.x - a.x, day = d.y - a.y, daz = d.z - a.z;
+    const double m1 = cay * daz - caz * day, m2 = bay * daz - baz * day;
+    const double m3 = bay * caz - baz * cay;
+    const double det = (bax * m1 - cax * m2) + dax * m3;
+    const auto m = [](double u, double v, double w) {
+      return std::max(std::max(std::max(std::fabs(u), std::fabs(v)), std::fabs(w)),
+                      filter::kOrient3dFloor);
+    };
+    const double X = m(bax, cax, dax), Y = m(bay, cay, day), Z = m(baz, caz, daz);
+    const filter::FilterValue v = filter::orient3d_value(a, b, c, d);
+    CHECK(v.det == det);
+    CHECK(v.eps == (filter::kOrient3dC / 8) * (X * (Y * (Z * 8))));
+  }
 }

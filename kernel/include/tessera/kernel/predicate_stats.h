@@ -5,7 +5,9 @@
 /// (design guide, "Predicates": "counters ... are cheap and always there").
 ///
 /// Cost model: every thread owns a block of counters reached through one `thread_local` pointer
-/// (initial-exec TLS model: one %fs-relative load). A counter is bumped with a relaxed atomic
+/// (initial-exec TLS model: one %fs-relative load; the inline predicates read it before their
+/// filter and count the call only once the filter has decided, see count_call_returning(); their
+/// cold paths count their own calls). A counter is bumped with a relaxed atomic
 /// load and a relaxed atomic store (plain `mov`/`add`/`mov`, no lock prefix): only the owning
 /// thread writes its block, readers from other threads see a possibly slightly stale but
 /// untorn value. Blocks are registered under a mutex on a thread's first predicate call and are
@@ -84,12 +86,33 @@ TESSERA_TLS_MODEL extern thread_local constinit ThreadPredicateCounters* tl_pred
 /// Allocates (or recycles) and registers this thread's block; called once per thread.
 [[gnu::cold, gnu::noinline]] ThreadPredicateCounters* register_predicate_thread();
 
-/// Adds n to counter `k` of `id` for the calling thread (no lock-prefixed instruction).
+/// Adds n to counter `k` of `id` in block b (the calling thread's; no lock-prefixed instruction).
+[[gnu::always_inline]] inline void bump(ThreadPredicateCounters* b, PredicateId id, CounterKind k,
+                                        std::uint64_t n = 1) {
+  std::atomic<std::uint64_t>& c = b->v[std::size_t(id)][std::size_t(k)];
+  c.store(c.load(std::memory_order_relaxed) + n, std::memory_order_relaxed);
+}
+
+/// Adds n to counter `k` of `id` for the calling thread.
 [[gnu::always_inline]] inline void count(PredicateId id, CounterKind k, std::uint64_t n = 1) {
   ThreadPredicateCounters* b = tl_predicate_counters;
   if (b == nullptr) [[unlikely]] b = register_predicate_thread();
-  std::atomic<std::uint64_t>& c = b->v[std::size_t(id)][std::size_t(k)];
-  c.store(c.load(std::memory_order_relaxed) + n, std::memory_order_relaxed);
+  bump(b, id, k, n);
+}
+
+/// count(id, calls) for a thread that has no block yet (registers it), returning `answer`.
+[[gnu::cold, gnu::noinline]] int count_first_call(PredicateId id, int answer);
+
+/// Counts a call of `id` in b = tl_predicate_counters as read by the caller (nullptr: this
+/// thread's first call) and returns `answer`. For the inline predicates' fast paths: the
+/// caller reads b before its filter, so the TLS access is not in the branch (its offset stays
+/// hoisted out of the caller's loops), and only the answer is live across the cold
+/// registration call (it is passed through), not the caller's operands.
+[[gnu::always_inline]] inline int count_call_returning(ThreadPredicateCounters* b, PredicateId id,
+                                                       int answer) {
+  if (b == nullptr) [[unlikely]] return count_first_call(id, answer);
+  bump(b, id, CounterKind::calls);
+  return answer;
 }
 
 }  // namespace detail

@@ -223,6 +223,7 @@ Sign cohyperplanar_power_test_perturbed(const WeightedPoint4& p, const WeightedP
 
 namespace detail {
 // Out-of-line cold paths: count the filter failure, run the exact stage (and perturbation).
+// orient3d_slow also counts the call (orient3d counts it only once its filter has decided).
 [[gnu::cold, gnu::noinline]] Sign orient3d_slow(const Point3&, const Point3&, const Point3&,
                                                 const Point3&);
 [[gnu::cold, gnu::noinline]] Sign insphere_slow(const Point3&, const Point3&, const Point3&,
@@ -244,11 +245,12 @@ TESSERA_FILTER_INLINE void count_call(PredicateId id) { count(id, CounterKind::c
 
 TESSERA_FILTER_INLINE Sign orient3d(const Point3& a, const Point3& b, const Point3& c,
                                     const Point3& d) {
-  detail::count_call(PredicateId::orient3d);
+  detail::ThreadPredicateCounters* const counters = detail::tl_predicate_counters;
   const filter::FilterValue v = filter::orient3d_value(a, b, c, d);
   if (filter::certain(v)) [[likely]]
-    return static_cast<Sign>(filter::sign_of(v.det));
-  return detail::orient3d_slow(a, b, c, d);
+    return static_cast<Sign>(
+        detail::count_call_returning(counters, PredicateId::orient3d, filter::sign_of(v.det)));
+  return detail::orient3d_slow(a, b, c, d);  // counts the call
 }
 
 TESSERA_FILTER_INLINE Sign insphere(const Point3& a, const Point3& b, const Point3& c,

@@ -193,7 +193,10 @@ TESSERA_FILTER_INLINE D2 dup(double a) { return {_mm_set1_pd(a)}; }             
 TESSERA_FILTER_INLINE D2 operator+(D2 a, D2 b) { return {_mm_add_pd(a.v, b.v)}; }
 TESSERA_FILTER_INLINE D2 operator-(D2 a, D2 b) { return {_mm_sub_pd(a.v, b.v)}; }
 TESSERA_FILTER_INLINE D2 operator*(D2 a, D2 b) { return {_mm_mul_pd(a.v, b.v)}; }
-TESSERA_FILTER_INLINE D2 swap(D2 a) { return {_mm_shuffle_pd(a.v, a.v, 1)}; }         ///< (a1, a0)
+/// (a1, a0). pshufd leaves its source intact, where shufpd needs a register copy (see hi()).
+TESSERA_FILTER_INLINE D2 swap(D2 a) {
+  return {_mm_castsi128_pd(_mm_shuffle_epi32(_mm_castpd_si128(a.v), 0x4e))};
+}
 TESSERA_FILTER_INLINE D2 lo_lo(D2 a, D2 b) { return {_mm_unpacklo_pd(a.v, b.v)}; }    ///< (a0, b0)
 TESSERA_FILTER_INLINE D2 hi_hi(D2 a, D2 b) { return {_mm_unpackhi_pd(a.v, b.v)}; }    ///< (a1, b1)
 TESSERA_FILTER_INLINE D2 lo_hi(D2 a, D2 b) { return {_mm_shuffle_pd(a.v, b.v, 2)}; }  ///< (a0, b1)
@@ -402,10 +405,12 @@ TESSERA_FILTER_INLINE int orient2d(const Point3& p, const Point3& q, const Point
 
 /// Raw evaluation behind orient3d() (determinant). The translations and the column maxima are
 /// computed two lanes at a time ((x,y) and (y,z) pairs, simd2.h-style helpers above); the
-/// determinant is the scalar expansion of the derivation (the y differences of both pairs are the
-/// same roundings of the same operands). No range test: floors on the maxima and an overflow
-/// sentinel in eps's product make |det| > eps certain for every input (derivation above), which
-/// saves the compare-and-branch of the other filters on the most frequent predicate.
+/// determinant and eps are the derivation's expressions, each lane of each operation one of their
+/// roundings (the same values as the scalar order, bit for bit: the y differences of both pairs
+/// are the same roundings of the same operands). No range test: floors on the maxima and an
+/// overflow sentinel in eps's product make |det| > eps certain for every input (derivation
+/// above), which saves the compare-and-branch of the other filters on the most frequent
+/// predicate.
 TESSERA_FILTER_INLINE FilterValue orient3d_value(const Point3& a, const Point3& b, const Point3& c,
                                   const Point3& d) {
   using namespace simd;
@@ -413,16 +418,20 @@ TESSERA_FILTER_INLINE FilterValue orient3d_value(const Point3& a, const Point3& 
   const D2 bxy = load2(&b.x) - axy, byz = load2(&b.y) - ayz;
   const D2 cxy = load2(&c.x) - axy, cyz = load2(&c.y) - ayz;
   const D2 dxy = load2(&d.x) - axy, dyz = load2(&d.y) - ayz;
-  const double bax = lo(bxy), bay = lo(byz), baz = hi(byz);
-  const double cax = lo(cxy), cay = lo(cyz), caz = hi(cyz);
-  const double dax = lo(dxy), day = lo(dyz), daz = hi(dyz);
-  const double m1 = cay * daz - caz * day;
-  const double m2 = bay * daz - baz * day;
-  const double m3 = bay * caz - baz * cay;
-  const double det = (bax * m1 - cax * m2) + dax * m3;
+  // the expansion of the derivation, two products (or minors) per operation:
+  // m1 = cay daz - caz day, m2 = bay daz - baz day, m3 = bay caz - baz cay,
+  // det = (bax m1 - cax m2) + dax m3
+  const D2 sd = swap(dyz), sc = swap(cyz);                 // (daz, day), (caz, cay)
+  const D2 p = cyz * sd, q = byz * sd, r = byz * sc;      // (cay daz, caz day), ...
+  // (lane 0 only below: a whole-register operation needs no copy of an operand still in use)
+  const D2 m12 = lo_lo(p, q) - hi_hi(p, q);                // (m1, m2)
+  const D2 m3 = r - swap(r);                               // (m3, -)
+  const D2 t = lo_lo(bxy, cxy) * m12;                      // (bax m1, cax m2)
+  const double det = lo((t - swap(t)) + m3 * dxy);
   const D2 mxy = max2(max2(max2(abs2(bxy), abs2(cxy)), abs2(dxy)), kOrient3dFloor2);  // (X', Y')
   const D2 myz = max2(max2(max2(abs2(byz), abs2(cyz)), abs2(dyz)), kOrient3dFloor2);  // (Y', Z')
-  const double eps = (kOrient3dC / 8) * (lo(mxy) * (lo(myz) * (hi(myz) * 8)));
+  const D2 xyz8 = ((swap(myz) * dup(8)) * myz) * mxy;      // (X' (Y' (8 Z')), -)
+  const double eps = (kOrient3dC / 8) * lo(xyz8);
   return FilterValue{det, eps, true};  // in range by construction: floors and overflow sentinel
 }
 /// orient3d(a,b,c,d) = sign det[b-a; c-a; d-a].
