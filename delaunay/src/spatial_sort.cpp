@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "tessera/delaunay/spatial_sort.h"
 
-#include "huge_pages.h"
+#include "tessera/delaunay/huge_pages.h"
 #include "tessera/delaunay/huge_page_allocator.h"
 
 #include <algorithm>

@@ -13,7 +13,7 @@
 #include "tessera/common/error.h"
 #include "tessera/delaunay/spatial_sort.h"
 #include "tessera/kernel/predicates.h"
-#include "huge_pages.h"
+#include "tessera/delaunay/huge_pages.h"
 #include "triangulation3_filters.h"
 
 namespace tessera::delaunay {
@@ -31,6 +31,11 @@ Triangulation3::Triangulation3(Kind kind) : kind_(kind) {}
 
 Index Triangulation3::add_vertex_(const Point3& p, double w, VertexState s) {
   const Index id = Index(points_.size());
+  // One at a time (single insertions; a batch reserves ahead): doubled on huge pages.
+  detail::grow_huge_pages(points_, points_.size() + 1);
+  detail::grow_huge_pages(vertex_cell_, vertex_cell_.size() + 1);
+  detail::grow_huge_pages(vertex_tag_, vertex_tag_.size() + 1);
+  if (is_regular()) detail::grow_huge_pages(weights_, weights_.size() + 1);
   points_.push_back(p);
   if (is_regular()) weights_.push_back(w);
   vertex_cell_.push_back(NONE);
@@ -49,6 +54,11 @@ Index Triangulation3::new_cell_() {
   // in increasing order).
   const Index c = Index(cell_mark_.size());
   TESSERA_ASSERT_MSG(c < (NONE >> 2) - CELL_CHUNK, "Triangulation3: too many cells for 32-bit ids");
+  // Past the reserved capacity (single insertions; a batch reserves ahead): doubled on huge pages.
+  const std::size_t c1 = std::size_t(c) + CELL_CHUNK;
+  detail::grow_huge_pages(cell_vertex_, 4 * c1);
+  detail::grow_huge_pages(cell_neighbor_, 4 * c1);
+  detail::grow_huge_pages(cell_mark_, c1);
   cell_vertex_.resize(cell_vertex_.size() + 4 * CELL_CHUNK, NONE);
   cell_neighbor_.resize(cell_neighbor_.size() + 4 * CELL_CHUNK);  // (default-init: no fill)
   cell_mark_.resize(cell_mark_.size() + CELL_CHUNK, 0);

@@ -11,7 +11,7 @@
 #include <utility>
 
 #include "tessera/common/error.h"
-#include "huge_pages.h"
+#include "tessera/delaunay/huge_pages.h"
 #include "triangulation4_filters.h"
 #include "tessera/delaunay/spatial_sort.h"
 #include "tessera/delaunay/triangulation4.h"

@@ -6,6 +6,8 @@
 #include <numeric>
 #include <unordered_map>
 
+#include "tessera/delaunay/huge_pages.h"
+
 namespace tessera::refine {
 namespace detail {
 namespace {
@@ -32,6 +34,17 @@ struct Renumber {
   }
 };
 
+// Room for the output vertices (at most the triangulation's) and surface triangles (the live
+// restricted facets), so that the pushes never reallocate: a reallocation copies into fresh
+// pages, a page fault per 4 KiB, and holds both blocks at once.
+void reserve_outputs(std::vector<Point3>& vertices, const delaunay::Triangulation3& dt,
+                     std::vector<std::array<Index, 3>>& triangles, std::vector<int>& patches,
+                     const RestrictedComplex& rc) {
+  vertices.reserve(dt.number_of_vertices());
+  triangles.reserve(rc.number_of_facets());
+  patches.reserve(rc.number_of_facets());
+}
+
 }  // namespace
 
 TriangleSurface extract_surface(const delaunay::Triangulation3& dt, const RestrictedComplex& rc,
@@ -39,6 +52,8 @@ TriangleSurface extract_surface(const delaunay::Triangulation3& dt, const Restri
   TriangleSurface s;
   Renumber rn{{}, &s.vertices, &dt};
   rn.map.assign(dt.vertex_capacity(), NONE);
+  reserve_outputs(s.vertices, dt, s.triangles, s.patches, rc);
+  if (balls) balls->reserve(balls->size() + rc.number_of_facets());
   for (std::size_t id = 0; id < rc.facet_capacity(); ++id) {
     const SurfaceFacet& f = rc.facet(Index(id));
     if (!f.alive) continue;
@@ -55,6 +70,13 @@ TetMesh extract_volume(const delaunay::Triangulation3& dt, const RestrictedCompl
   Renumber rn{{}, &m.vertices, &dt};
   rn.map.assign(dt.vertex_capacity(), NONE);
   const std::size_t nc = dt.cell_capacity();
+  std::size_t labelled = 0;
+  for (std::size_t c = 0; c < nc; ++c) labelled += dt.is_cell_alive(Index(c)) && rc.label(Index(c)) != 0;
+  m.tets.reserve(labelled);
+  m.tet_labels.reserve(labelled);
+  delaunay::detail::advise_huge_pages_filled(m.tets, 0, labelled);  // (filled whole, below)
+  delaunay::detail::advise_huge_pages_filled(m.tet_labels, 0, labelled);
+  reserve_outputs(m.vertices, dt, m.triangles, m.triangle_patches, rc);
   for (std::size_t c = 0; c < nc; ++c) {
     if (!dt.is_cell_alive(Index(c)) || rc.label(Index(c)) == 0) continue;
     std::array<Index, 4> t;

@@ -2,8 +2,10 @@
 #include "tessera/refine/mesher.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <queue>
 
 #include "extract.h"
@@ -51,27 +53,47 @@ struct CellItem {
 // squared circumradius), LIFO inside a bucket. O(1) push and amortized O(1) pop; cells are
 // refined largest first up to a factor 2^(1/4) in r^2, which is all the ordering the size-driven
 // refinement needs (a binary heap of all bad cells cost a quarter of the volume phase).
+// A bucket is a stack of fixed-size chunks from one pool: a chunk that a pop empties goes back
+// to the pool for the next bucket to grow (the refinement empties the large buckets as it fills
+// the smaller ones), and no push copies a bucket (a vector per bucket grew by copies into fresh
+// pages, a page fault per 4 KiB, and kept the capacity of every emptied bucket).
 class CellQueue {
  public:
   CellQueue() : buckets_(kBuckets) {}
   void push(const CellItem& it) {
     const int b = bucket(it.key);
-    buckets_[b].push_back(it);
+    Bucket& bk = buckets_[b];
+    if (bk.chunks.empty() || bk.last == kChunk) {
+      bk.chunks.push_back(take_chunk());
+      bk.last = 0;
+    }
+    (*chunks_[bk.chunks.back()])[bk.last++] = it;
     top_ = std::max(top_, b);
     ++size_;
   }
   bool empty() const { return size_ == 0; }
   std::size_t size() const { return size_; }
   CellItem pop() {
-    while (buckets_[top_].empty()) --top_;
-    const CellItem it = buckets_[top_].back();
-    buckets_[top_].pop_back();
+    while (buckets_[top_].chunks.empty()) --top_;
+    Bucket& bk = buckets_[top_];
+    const CellItem it = (*chunks_[bk.chunks.back()])[--bk.last];
+    if (bk.last == 0) {  // (every chunk below the last is full)
+      free_chunks_.push_back(bk.chunks.back());
+      bk.chunks.pop_back();
+      bk.last = bk.chunks.empty() ? 0 : kChunk;
+    }
     --size_;
     return it;
   }
 
  private:
   static constexpr int kBuckets = 4 * 2100;
+  static constexpr std::size_t kChunk = 1024;  // items (16 KiB)
+  using Chunk = std::array<CellItem, kChunk>;
+  struct Bucket {
+    std::vector<std::uint32_t> chunks;  // pool ids, bottom first; all but the last full
+    std::size_t last = 0;               // items in the last chunk
+  };
   static int bucket(double key) {
     if (!(key > 0)) return 0;
     if (!std::isfinite(key)) return kBuckets - 1;
@@ -80,7 +102,18 @@ class CellQueue {
     const int b = 4 * (e + 1075) + int((m - 0.5) * 8.0);
     return std::clamp(b, 0, kBuckets - 1);
   }
-  std::vector<std::vector<CellItem>> buckets_;
+  std::uint32_t take_chunk() {
+    if (free_chunks_.empty()) {
+      chunks_.emplace_back(new Chunk);  // (default-initialized: written before read)
+      return std::uint32_t(chunks_.size() - 1);
+    }
+    const std::uint32_t id = free_chunks_.back();
+    free_chunks_.pop_back();
+    return id;
+  }
+  std::vector<Bucket> buckets_;
+  std::vector<std::unique_ptr<Chunk>> chunks_;  // the pool
+  std::vector<std::uint32_t> free_chunks_;
   int top_ = 0;
   std::size_t size_ = 0;
 };

@@ -8,6 +8,7 @@
 #include "tessera/common/error.h"
 #include "tessera/kernel/constructions.h"
 #include "tessera/kernel/predicates.h"
+#include "tessera/delaunay/huge_pages.h"
 #include "tessera/delaunay/triangulation3.h"
 
 namespace tessera::refine {
@@ -176,10 +177,7 @@ RestrictedComplex::RestrictedComplex(const delaunay::Triangulation3& dt,
     : dt_(dt), oracle_(oracle), weighted_(dt.is_regular()) {}
 
 void RestrictedComplex::set_vertex_kind(Index v, VertexKind kind) {
-  if (v >= kind_.size()) {
-    kind_.resize(std::max<std::size_t>(v + 1, 2 * kind_.size()), VertexKind::Far);
-    vertex_facets_.resize(kind_.size());
-  }
+  grow_vertices(std::size_t(v) + 1);
   kind_[v] = kind;
 }
 
@@ -206,13 +204,29 @@ const std::vector<Index>& RestrictedComplex::vertex_facets(Index v) const {
 
 void RestrictedComplex::grow_cells(std::size_t n) {
   if (n <= label_.size()) return;
-  const std::size_t m = std::max(n, 2 * label_.size());
-  ball_.resize(m);
-  label_.resize(m, 0);
-  stamp_.resize(m, 0);
-  round_.resize(m, 0);
-  far_.resize(m, 1);
-  facet_of_.resize(4 * m, NONE);
+  // Exactly n slots (the triangulation grows by chunks), in capacities doubled on huge pages:
+  // the fills touch only the slots in use, and a copy faults in huge pages, not 4 KiB ones.
+  using delaunay::detail::grow_huge_pages;
+  grow_huge_pages(ball_, n);
+  grow_huge_pages(label_, n);
+  grow_huge_pages(stamp_, n);
+  grow_huge_pages(round_, n);
+  grow_huge_pages(far_, n);
+  grow_huge_pages(facet_of_, 4 * n);
+  ball_.resize(n);
+  label_.resize(n, 0);
+  stamp_.resize(n, 0);
+  round_.resize(n, 0);
+  far_.resize(n, 1);
+  facet_of_.resize(4 * n, NONE);
+}
+
+void RestrictedComplex::grow_vertices(std::size_t n) {
+  if (n <= kind_.size()) return;
+  // Exactly n slots; the lists' headers are moved (not copied) into blocks doubled on huge pages.
+  delaunay::detail::grow_huge_pages(vertex_facets_, n);
+  vertex_facets_.resize(n);
+  kind_.resize(n, VertexKind::Far);  // (std::vector's growth doubles too: 1 byte per vertex)
 }
 
 Point3 RestrictedComplex::cell_center(Index c) const {
@@ -297,6 +311,7 @@ void RestrictedComplex::evaluate_facet(Index c, int k, ComplexChanges& changes) 
     free_facets_.pop_back();
   } else {
     id = Index(facets_.size());
+    delaunay::detail::grow_huge_pages(facets_, facets_.size() + 1);
     facets_.emplace_back();
   }
   SurfaceFacet& f = facets_[id];
@@ -350,10 +365,7 @@ void RestrictedComplex::update(const std::vector<Index>& destroyed,
                                const std::vector<Index>& created, ComplexChanges& changes) {
   changes.clear();
   grow_cells(dt_.cell_capacity());
-  if (kind_.size() < dt_.vertex_capacity()) {
-    kind_.resize(dt_.vertex_capacity(), VertexKind::Far);
-    vertex_facets_.resize(kind_.size());
-  }
+  grow_vertices(dt_.vertex_capacity());
   // 1. Release the facets of destroyed cells (their slots are still ours, even if recycled).
   for (Index c : destroyed)
     for (int k = 0; k < 4; ++k) {

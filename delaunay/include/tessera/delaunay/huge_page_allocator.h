@@ -2,7 +2,7 @@
 #pragma once
 /// \file
 /// An allocator that starts big arrays on a 2 MiB boundary, for the triangulations' arrays that
-/// are backed by transparent huge pages (delaunay/src/huge_pages.h).
+/// are backed by transparent huge pages (tessera/delaunay/huge_pages.h).
 
 #include <cstddef>
 #include <memory>

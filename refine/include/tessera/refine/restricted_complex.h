@@ -43,6 +43,7 @@
 #include <string>
 #include <vector>
 
+#include "tessera/delaunay/huge_page_allocator.h"
 #include "tessera/delaunay/triangulation3.h"
 #include "tessera/kernel/point.h"
 #include "tessera/oracles/oracle.h"
@@ -144,6 +145,7 @@ class RestrictedComplex {
 
  private:
   void grow_cells(std::size_t n);
+  void grow_vertices(std::size_t n);
   Point3 cell_center(Index c) const;
   void evaluate_cell(Index c);
   void evaluate_facet(Index c, int k, ComplexChanges& changes);
@@ -155,17 +157,18 @@ class RestrictedComplex {
     Point3 center;
     double r2 = 0;
   };
-  std::vector<Ball> ball_;  // one cache-friendly 32-byte record per cell
-  std::vector<int> label_;
+  // Per cell slot, as many as the triangulation's (grow_cells; on huge pages: huge_pages.h).
+  delaunay::detail::HugePageVector<Ball> ball_;  // one cache-friendly 32-byte record per cell
+  delaunay::detail::HugePageVector<int> label_;
   static constexpr int kUnknownLabel = -0x7fffffff;  // created, not yet evaluated (update())
-  std::vector<std::uint32_t> stamp_;
-  std::vector<std::uint32_t> round_;
-  std::vector<std::uint8_t> far_;
-  std::vector<Index> facet_of_;  // 4 per cell
-  std::vector<SurfaceFacet> facets_;
+  delaunay::detail::HugePageVector<std::uint32_t> stamp_;
+  delaunay::detail::HugePageVector<std::uint32_t> round_;
+  delaunay::detail::HugePageVector<std::uint8_t> far_;
+  delaunay::detail::HugePageVector<Index> facet_of_;  // 4 per cell
+  delaunay::detail::HugePageVector<SurfaceFacet> facets_;  // (grown by grow_huge_pages)
   std::vector<Index> free_facets_;
   std::vector<VertexKind> kind_;
-  std::vector<std::vector<Index>> vertex_facets_;
+  delaunay::detail::HugePageVector<std::vector<Index>> vertex_facets_;  // (grow_vertices)
   std::size_t live_facets_ = 0;
   std::uint32_t round_counter_ = 0;
   std::size_t missed_ = 0;

@@ -1,10 +1,13 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 /// \file
-/// Transparent huge pages for the triangulations' big arrays (internal to delaunay/).
+/// Transparent huge pages for the big arrays of the triangulations and of the refiner's
+/// restricted complex (with huge_page_allocator.h).
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <iterator>
 
 #if defined(__linux__)
 #include <sys/mman.h>
@@ -88,12 +91,23 @@ void reserve_huge_pages(Vector& v, std::size_t n) {
     return;
   }
   // A new block, advised before the old elements are copied in: the copy would fault its first
-  // pages in as 4 KiB pages, and with them its first huge page.
+  // pages in as 4 KiB pages, and with them its first huge page. (Moved: elements may own memory.)
   Vector fresh;
   fresh.reserve(cap);
   advise_huge_pages_filled(fresh, 0, n);
-  fresh.assign(v.begin(), v.end());
+  fresh.assign(std::make_move_iterator(v.begin()), std::make_move_iterator(v.end()));
   v.swap(fresh);
+}
+
+/// Room for n elements in `v` (a HugePageVector filled from the front a little at a time, as the
+/// cell arrays of single insertions), in place of std::vector's own growth, which copies into a
+/// block of 4 KiB pages (a fault per page for the copy and another per page of the fills after
+/// it): when the capacity is short, reserve_huge_pages() of twice it (at least n), advised whole.
+/// A huge page is faulted in at its first touch only, so the reserved tail costs nothing until
+/// the fills reach it; the huge page they end in is resident in full (at most 2 MiB per array).
+template <class Vector>
+void grow_huge_pages(Vector& v, std::size_t n) {
+  if (v.capacity() < n) reserve_huge_pages(v, std::max(n, 2 * v.capacity()));
 }
 
 }  // namespace tessera::delaunay::detail
