@@ -31,9 +31,9 @@ LabelImageOracle::LabelImageOracle(LabelImage image, const LabelImageOptions& op
   const auto& d = image_.dims;
   if (d[0] == 0 || d[1] == 0 || d[2] == 0) throw InvalidInput("image: empty (a dimension is 0)");
   for (std::size_t i = 0; i < 3; ++i)
-    if (d[i] >= (std::size_t(1) << 21))
+    if (d[i] > kMaxVoxelsPerAxis)
       throw InvalidInput("image: dimension " + std::to_string(i) + " has " + std::to_string(d[i]) +
-                         " voxels (at most 2097151 per axis)");
+                         " voxels (at most " + std::to_string(kMaxVoxelsPerAxis) + " per axis)");
   if (image_.labels.size() != d[0] * d[1] * d[2])
     throw InvalidInput("image: " + std::to_string(image_.labels.size()) + " labels for " +
                        std::to_string(d[0]) + "x" + std::to_string(d[1]) + "x" +

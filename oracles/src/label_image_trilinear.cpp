@@ -80,8 +80,9 @@ inline int mixed_label(const int l[8], const double w[8]) {
   // Voxel centres at integers: u = (p - origin) / spacing as a product by the reciprocal, and a
   // floor by truncation (libm's floor, no SSE4.1 in the baseline ISA, and the division were the
   // critical path). x and y in one SSE2 register: the same correctly rounded operations as the
-  // scalar z, lane by lane (|u| < 2^21, so truncation to 32 bits is exact).
+  // scalar z, lane by lane (u in (-1, kMaxVoxelsPerAxis], so truncation to 32 bits is exact).
 #if defined(__SSE2__)
+  static_assert(kMaxVoxelsPerAxis < (std::size_t(1) << 31));
   const __m128d uxy = _mm_mul_pd(_mm_sub_pd(_mm_loadu_pd(&p.x), _mm_loadu_pd(image_.origin.data())),
                                  _mm_loadu_pd(inv_spacing_));
   const double uz = (p.z - image_.origin[2]) * inv_spacing_[2];

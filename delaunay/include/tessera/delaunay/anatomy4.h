@@ -67,7 +67,7 @@ constexpr Index encode_facet4(Index cell, int facet) { return 5 * cell + Index(f
 /// Cell of a neighbour reference: ref / 5 as a multiply-high by 0x66666667 = (2^33 + 3) / 5, exact
 /// for ref < 2^33 / 3 (the error 3 ref / (5 * 2^33) stays below 1/5), which covers every reference
 /// (< 2^31). The factor fits a 32-bit immediate (a three-operand multiply, no register copies),
-/// and the result is known to fit in 30 bits (no zero extension before it indexes the cells).
+/// and the result is known to be below 2^29 (no zero extension before it indexes the cells).
 constexpr Index facet_cell4(Index ref) {
   return Index((std::uint64_t(ref) * 0x66666667u) >> 33);
 }

@@ -5,9 +5,10 @@
 /// (design guide, "Predicates": "counters ... are cheap and always there").
 ///
 /// Cost model: every thread owns a block of counters reached through one `thread_local` pointer
-/// (initial-exec TLS model: one %fs-relative load; the inline predicates read it before their
-/// filter and count the call only once the filter has decided, see count_call_returning(); their
-/// cold paths count their own calls). A counter is bumped with a relaxed atomic
+/// (initial-exec TLS model: one %fs-relative load; inline orient3d reads it before its filter
+/// and counts the call only once the filter has decided, see count_call_returning(), its cold
+/// path counting its own calls; the other inline predicates count on entry). A counter is bumped
+/// with a relaxed atomic
 /// load and a relaxed atomic store (plain `mov`/`add`/`mov`, no lock prefix): only the owning
 /// thread writes its block, readers from other threads see a possibly slightly stale but
 /// untorn value. Blocks are registered under a mutex on a thread's first predicate call and are

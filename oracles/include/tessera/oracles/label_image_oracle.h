@@ -71,6 +71,9 @@ class LabelImageOracle final : public Oracle {
   /// spacing <= 0, non-finite origin, a negative label, a label > 46340 (patch ids), and
   /// "nothing to mesh: image has no nonzero label".
   explicit LabelImageOracle(LabelImage image, const LabelImageOptions& options = {});
+  /// Most voxels along one axis (also refused beyond it): the voxel coordinates u of the
+  /// trilinear label stay in (-1, 2^21), where truncation to 32-bit integers is exact.
+  static constexpr std::size_t kMaxVoxelsPerAxis = (std::size_t(1) << 21) - 1;
 
   Box3 bbox() const override { return box_; }
   Sphere3 bounding_sphere() const override { return sphere_; }
