@@ -44,6 +44,14 @@ Index Triangulation3::add_vertex_(const Point3& p, double w, VertexState s) {
   return id;
 }
 
+void Triangulation3::drop_vertex_slots_(std::size_t n) {
+  points_.resize(n);
+  if (is_regular()) weights_.resize(n);
+  vertex_cell_.resize(n);
+  vertex_state_.resize(n);
+  vertex_tag_.resize(n + 2);
+}
+
 Index Triangulation3::new_cell_() {
   if (!free_cells_.empty()) {
     const Index c = free_cells_.back();
@@ -333,11 +341,7 @@ std::vector<Index> Triangulation3::insert_batch_(std::span<const Point3> points,
     auto cand = [&](std::size_t i) { return i < np ? pending_[i] : base + Index(i - np); };
     auto pt = [&](Index v) -> const Point3& { return points_[v]; };
     if (!find_simplex(np + nadd, cand, pt, simplex)) {
-      points_.resize(nb0);
-      vertex_cell_.resize(nb0);
-      vertex_state_.resize(nb0);
-      vertex_tag_.resize(nb0 + 2);
-      if (is_regular()) weights_.resize(nb0);
+      drop_vertex_slots_(nb0);
       throw InvalidInput("Triangulation3::insert: all points lie in one plane (fewer than 4 "
                          "affinely independent points)");
     }
@@ -512,11 +516,7 @@ Index Triangulation3::insert_unless(const Point3& p, Index hint, const ConflictV
   if (out != InsertOutcome::vetoed) return v;
   // v is the last slot and nothing refers to it: drop it.
   TESSERA_ASSERT(Index(points_.size()) == v + 1);
-  points_.pop_back();
-  if (is_regular()) weights_.pop_back();
-  vertex_cell_.pop_back();
-  vertex_state_.pop_back();
-  vertex_tag_.pop_back();
+  drop_vertex_slots_(v);
   return NONE;
 }
 

@@ -113,11 +113,8 @@ inline int mixed_label(const int l[8], const double w[8]) {
 template <class T>
 int LabelImageOracle::cell_label(const T* lab, const long i0[3], const double f[3]) const {
   const auto& dm = image_.dims;
-  // i0 >= 0 and i0 + 1 < dims on every axis, as unsigned comparisons (i0 >= -1 by cell_of).
-  const bool interior = std::size_t(i0[0]) < dm[0] - 1 && std::size_t(i0[1]) < dm[1] - 1 &&
-                        std::size_t(i0[2]) < dm[2] - 1;
   int l[8];
-  if (interior) {
+  if (interior_cell(i0)) {
     // Interior cells (the common case): the eight corner labels by strides.
     const std::size_t sy = dm[0], sz = dm[0] * dm[1];
     const T* v = lab + image_.index(std::size_t(i0[0]), std::size_t(i0[1]), std::size_t(i0[2]));
@@ -155,8 +152,11 @@ int LabelImageOracle::cell_label(const T* lab, const long i0[3], const double f[
   return weighted_label(l, f);
 }
 
+// (Always inlined: it is the sampled walk's per-sample label, where a call cost 0.4% of an
+// image run's instructions.)
 template <class T>
-int LabelImageOracle::trilinear_label_in(const T* lab, const Point3& p) const {
+[[gnu::always_inline]] inline int LabelImageOracle::trilinear_label_in(const T* lab,
+                                                                      const Point3& p) const {
   long i0[3];
   double f[3];
   return cell_of(p, i0, f) ? cell_label(lab, i0, f) : 0;
@@ -200,9 +200,7 @@ std::size_t LabelImageOracle::sampled_walk_in(const T* lab, const Point3& a, con
     const double t = sample_t(s);
     if (t <= prev_t && s > 0) continue;
     if (t == 0.0) continue;  // a itself (the segment starts inside the box): prev_l
-    long i0[3];
-    double f[3];
-    const int l = cell_of(at(t), i0, f) ? cell_label(lab, i0, f) : 0;
+    const int l = trilinear_label_in(lab, at(t));
     while (l != prev_l) {
       // label(lo) == prev_l, label(hi) != prev_l.
       double lo = prev_t, hi = t;
@@ -230,9 +228,7 @@ std::size_t LabelImageOracle::sampled_walk_in(const T* lab, const Point3& a, con
 bool LabelImageOracle::two_label_cell(const Point3& p, TwoLabelCell& cell) const {
   const auto& dm = image_.dims;
   double f[3];
-  if (!cell_of(p, cell.i0, f)) return false;
-  for (std::size_t i = 0; i < 3; ++i)
-    if (cell.i0[i] < 0 || cell.i0[i] + 1 >= long(dm[i])) return false;  // interior cells only
+  if (!cell_of(p, cell.i0, f) || !interior_cell(cell.i0)) return false;  // interior cells only
   const std::size_t sy = dm[0], sz = dm[0] * dm[1];
   const std::size_t v =
       image_.index(std::size_t(cell.i0[0]), std::size_t(cell.i0[1]), std::size_t(cell.i0[2]));

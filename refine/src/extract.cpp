@@ -70,15 +70,16 @@ TetMesh extract_volume(const delaunay::Triangulation3& dt, const RestrictedCompl
   Renumber rn{{}, &m.vertices, &dt};
   rn.map.assign(dt.vertex_capacity(), NONE);
   const std::size_t nc = dt.cell_capacity();
+  auto kept = [&](std::size_t c) { return dt.is_cell_alive(Index(c)) && rc.label(Index(c)) != 0; };
   std::size_t labelled = 0;
-  for (std::size_t c = 0; c < nc; ++c) labelled += dt.is_cell_alive(Index(c)) && rc.label(Index(c)) != 0;
+  for (std::size_t c = 0; c < nc; ++c) labelled += kept(c);
   m.tets.reserve(labelled);
   m.tet_labels.reserve(labelled);
   delaunay::detail::advise_huge_pages_filled(m.tets, 0, labelled);  // (filled whole, below)
   delaunay::detail::advise_huge_pages_filled(m.tet_labels, 0, labelled);
   reserve_outputs(m.vertices, dt, m.triangles, m.triangle_patches, rc);
   for (std::size_t c = 0; c < nc; ++c) {
-    if (!dt.is_cell_alive(Index(c)) || rc.label(Index(c)) == 0) continue;
+    if (!kept(c)) continue;
     std::array<Index, 4> t;
     for (int k = 0; k < 4; ++k) t[k] = dt.vertex(Index(c), k);
     const Point3 &a = dt.point(t[0]), &b = dt.point(t[1]), &cc = dt.point(t[2]), &d = dt.point(t[3]);

@@ -395,6 +395,9 @@ class Triangulation3 {
   void reset_(Kind k);
   /// Appends a vertex slot for (p, w) with state `s`; returns its id.
   Index add_vertex_(const Point3& p, double w, VertexState s);
+  /// Drops the vertex slots from n on (that nothing refers to): every per-vertex array back to
+  /// n slots (vertex_tag_ to n + 2); the undo of add_vertex_ and of a batch's bulk append.
+  void drop_vertex_slots_(std::size_t n);
   /// Allocates a cell id (free list, else append); its content is garbage.
   Index new_cell_();
   /// Marks cell c free (cell_vertex_[4c] = NONE) and pushes it on the free list.

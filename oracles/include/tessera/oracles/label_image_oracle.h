@@ -141,6 +141,13 @@ class LabelImageOracle final : public Oracle {
   /// The voxel cell of p (between the voxel centres i0 and i0 + 1 on each axis) and p's
   /// fractions f in it; false when p is outside (-1, dims) on some axis (label 0), or NaN.
   bool cell_of(const Point3& p, long i0[3], double f[3]) const;
+  /// Whether cell i0 (from cell_of: i0 >= -1) has its eight corners in the image: i0 >= 0 and
+  /// i0 + 1 < dims on every axis, as unsigned comparisons.
+  bool interior_cell(const long i0[3]) const {
+    const auto& dm = image_.dims;
+    return std::size_t(i0[0]) < dm[0] - 1 && std::size_t(i0[1]) < dm[1] - 1 &&
+           std::size_t(i0[2]) < dm[2] - 1;
+  }
   /// The trilinear label in cell i0 (from cell_of) at fractions f.
   template <class T>
   int cell_label(const T* lab, const long i0[3], const double f[3]) const;
