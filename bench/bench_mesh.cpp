@@ -464,6 +464,46 @@ void row(const std::string& kind, const std::string& name, double size, int runs
                    {"min_dihedral_not_worse", us.min_dihedral_deg >= them.min_dihedral_deg}});
 }
 
+/// The targets over all rows of this run, printed and returned for the JSON "summary": how many
+/// rows meet each one, and the mean margin of the minimum facet angle above the 30-degree bound
+/// both meshers were given. A mesh's minimum angle is one extreme sample of the angles just above
+/// the bound, so the per-row comparison is close to a coin flip between two good meshes; the mean
+/// margin over many rows (e.g. a sweep of --sizes) says which mesher is better at it.
+nlohmann::json summarize(const nlohmann::json& cases, bool volume) {
+  std::size_t n = 0, time_ok = 0, vert_ok = 0, topo_ok = 0, ang_ok = 0, ang_med_ok = 0, dih_ok = 0;
+  double margin_us = 0, margin_cg = 0;
+  for (const auto& c : cases) {
+    ++n;
+    time_ok += c["time_ratio"].get<double>() <= 0.5;
+    const double vr = c["vertex_ratio"].get<double>();
+    vert_ok += vr >= 0.75 && vr <= 1.25;
+    topo_ok += c["same_topology"].get<bool>();
+    ang_ok += c["min_angle_not_worse"].get<bool>();
+    ang_med_ok += c["min_angle_not_worse_than_cgal_median"].get<bool>();
+    dih_ok += c["min_dihedral_not_worse"].get<bool>();
+    margin_us += c["tessera"]["min_facet_angle_deg"].get<double>() - 30;
+    margin_cg += c["cgal"]["min_facet_angle_deg"].get<double>() - 30;
+  }
+  if (n == 0) return nlohmann::json::object();
+  margin_us /= double(n);
+  margin_cg /= double(n);
+  std::printf("summary over %zu rows: time ratio <= 0.5 on %zu, vertex ratio in [0.75, 1.25] on %zu, same topology on %zu, "
+              "min angle >= CGAL's on %zu (>= CGAL's median on %zu)",
+              n, time_ok, vert_ok, topo_ok, ang_ok, ang_med_ok);
+  if (volume) std::printf(", min dihedral >= CGAL's on %zu", dih_ok);
+  std::printf("; mean min angle above the 30-degree bound: tessera %.3f, CGAL %.3f degrees\n", margin_us, margin_cg);
+  nlohmann::json s = {{"rows", n},
+                      {"time_ratio_le_0_5", time_ok},
+                      {"vertex_ratio_within_25_percent", vert_ok},
+                      {"same_topology", topo_ok},
+                      {"min_angle_not_worse", ang_ok},
+                      {"min_angle_not_worse_than_cgal_median", ang_med_ok},
+                      {"tessera_mean_min_angle_margin_deg", margin_us},
+                      {"cgal_mean_min_angle_margin_deg", margin_cg}};
+  if (volume) s["min_dihedral_not_worse"] = dih_ok;
+  return s;
+}
+
 std::string default_data_dir() {
   // The source tree's sibling ../shared/data (this file is <source>/bench/bench_mesh.cpp).
   return (std::filesystem::path(__FILE__).parent_path().parent_path().parent_path() / "shared" / "data").string();
@@ -569,6 +609,7 @@ int bench_mesh(int argc, char** argv) {
             [&] { return cgal_polyhedron(ts, size, volume); }, j["cases"]);
       }
     }
+  j["summary"] = summarize(j["cases"], volume);
   if (!json_path.empty()) {
     std::ofstream out(json_path);
     if (!out) throw std::runtime_error("cannot write --json file " + json_path);
