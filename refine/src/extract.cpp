@@ -34,13 +34,13 @@ struct Renumber {
   }
 };
 
-// Room for the output vertices (at most the triangulation's) and surface triangles (the live
-// restricted facets), so that the pushes never reallocate: a reallocation copies into fresh
-// pages, a page fault per 4 KiB, and holds both blocks at once.
-void reserve_outputs(std::vector<Point3>& vertices, const delaunay::Triangulation3& dt,
+// Room for `max_vertices` output vertices and the surface triangles (the live restricted
+// facets), so that the pushes never reallocate: a reallocation copies into fresh pages, a page
+// fault per 4 KiB, and holds both blocks at once.
+void reserve_outputs(std::vector<Point3>& vertices, std::size_t max_vertices,
                      std::vector<std::array<Index, 3>>& triangles, std::vector<int>& patches,
                      const RestrictedComplex& rc) {
-  vertices.reserve(dt.number_of_vertices());
+  vertices.reserve(max_vertices);
   triangles.reserve(rc.number_of_facets());
   patches.reserve(rc.number_of_facets());
 }
@@ -52,7 +52,12 @@ TriangleSurface extract_surface(const delaunay::Triangulation3& dt, const Restri
   TriangleSurface s;
   Renumber rn{{}, &s.vertices, &dt};
   rn.map.assign(dt.vertex_capacity(), NONE);
-  reserve_outputs(s.vertices, dt, s.triangles, s.patches, rc);
+  // A closed surface has at most as many vertices as facets (V = F/2 + chi on each component,
+  // where chi <= 2 <= F/2); more only where the complex is not manifold, and then the vector
+  // grows. The triangulation's count would leave a volume mesh's worth of capacity in the
+  // returned surface.
+  reserve_outputs(s.vertices, std::min(dt.number_of_vertices(), rc.number_of_facets()), s.triangles, s.patches,
+                  rc);
   if (balls) balls->reserve(balls->size() + rc.number_of_facets());
   for (std::size_t id = 0; id < rc.facet_capacity(); ++id) {
     const SurfaceFacet& f = rc.facet(Index(id));
@@ -77,7 +82,7 @@ TetMesh extract_volume(const delaunay::Triangulation3& dt, const RestrictedCompl
   m.tet_labels.reserve(labelled);
   delaunay::detail::advise_huge_pages_filled(m.tets, 0, labelled);  // (filled whole, below)
   delaunay::detail::advise_huge_pages_filled(m.tet_labels, 0, labelled);
-  reserve_outputs(m.vertices, dt, m.triangles, m.triangle_patches, rc);
+  reserve_outputs(m.vertices, dt.number_of_vertices(), m.triangles, m.triangle_patches, rc);
   for (std::size_t c = 0; c < nc; ++c) {
     if (!kept(c)) continue;
     std::array<Index, 4> t;
