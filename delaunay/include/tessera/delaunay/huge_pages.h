@@ -9,10 +9,6 @@
 #include <cstdint>
 #include <iterator>
 
-#if defined(__linux__)
-#include <sys/mman.h>
-#endif
-
 namespace tessera::delaunay::detail {
 
 /// Asks the kernel (Linux, transparent huge pages in "always" or "madvise" mode) to back the
@@ -27,22 +23,8 @@ namespace tessera::delaunay::detail {
 /// (no system call for small batches); callers that fill the whole range (so that no advised
 /// huge page is left partly used) pass kHugePageBytes: a range of 2 to 4 MiB usually holds one.
 inline constexpr std::size_t kHugePageBytes = std::size_t(1) << 21;
-inline void advise_huge_pages_bytes(const void* data, std::size_t from, std::size_t to,
-                                    std::size_t min_bytes = 2 * kHugePageBytes) {
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-  constexpr std::uintptr_t kHugePage = kHugePageBytes;
-  if (to <= from || to - from < min_bytes || to - from < kHugePage) return;
-  const std::uintptr_t b = reinterpret_cast<std::uintptr_t>(data);
-  const std::uintptr_t lo = (b + from + kHugePage - 1) & ~(kHugePage - 1);
-  const std::uintptr_t hi = (b + to) & ~(kHugePage - 1);
-  if (hi > lo) (void)madvise(reinterpret_cast<void*>(lo), hi - lo, MADV_HUGEPAGE);
-#else
-  (void)data;
-  (void)from;
-  (void)to;
-  (void)min_bytes;
-#endif
-}
+void advise_huge_pages_bytes(const void* data, std::size_t from, std::size_t to,
+                             std::size_t min_bytes = 2 * kHugePageBytes);
 
 /// advise_huge_pages_bytes() on elements [from, to) of a vector's reserved buffer (to is clamped to
 /// its capacity).
