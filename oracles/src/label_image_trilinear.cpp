@@ -1,17 +1,14 @@
 // SPDX-License-Identifier: MIT
 // LabelImageOracle with LabelInterpolation::Trilinear: CGAL's labellized trilinear label
-// function, its segment search (half-voxel samples, then the crossing between two samples) and
-// the snapping of initial points onto the interpolated boundary.
+// function (the mixed cells' weights), the crossing between two samples of the segment search
+// (label_image_sampled_walk.cpp) and the snapping of initial points onto the interpolated
+// boundary.
 #include <algorithm>
+#include <bit>
 #include <cmath>
-#include <cstring>
 #include <optional>
 
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
-
-#include "tessera/oracles/label_image_oracle.h"
+#include "label_image_cell.h"
 
 namespace tessera::oracles {
 
@@ -57,8 +54,46 @@ inline int mixed_label(const int l[8], const double w[8]) {
   return (wb > wa || (wb == wa && lb < l[0])) ? lb : l[0];
 }
 
-// The label at fractions f of a cell whose 8 corner labels are not all one (or that is not
-// interior): out of line, so that the uniform cells' path needs no frame.
+// The total weights wa of the corners in bit set a (bit c: corner c) and wb of the others at
+// fractions f: weighted_label's products (gx gy) gz and mixed_label's sums in corner order
+// (adding the weight or +0.0), lane by lane in SSE2 (wa in lane 0, wb in lane 1).
+inline void two_label_sums(const double f[3], unsigned a, double& wa, double& wb) {
+#if defined(__SSE2__)
+  const __m128d gx = _mm_set_pd(f[0], 1.0 - f[0]);
+  const __m128d gy0 = _mm_set1_pd(1.0 - f[1]), gy1 = _mm_set1_pd(f[1]);
+  const __m128d gz0 = _mm_set1_pd(1.0 - f[2]), gz1 = _mm_set1_pd(f[2]);
+  const __m128d w01 = _mm_mul_pd(gx, gy0), w23 = _mm_mul_pd(gx, gy1);
+  const __m128d w[4] = {_mm_mul_pd(w01, gz0), _mm_mul_pd(w23, gz0), _mm_mul_pd(w01, gz1),
+                        _mm_mul_pd(w23, gz1)};  // corners (0 1) (2 3) (4 5) (6 7)
+  // The lane masks of a corner not in a (lane 1) and in a (lane 0), loaded by index: a
+  // data-dependent branch per corner mispredicts.
+  alignas(16) static constexpr std::uint64_t kToSum[2][2] = {{0, ~0ULL}, {~0ULL, 0}};
+  __m128d sum = _mm_setzero_pd();
+  for (int c = 0; c < 8; ++c) {
+    const __m128d wc = c & 1 ? _mm_unpackhi_pd(w[c >> 1], w[c >> 1])
+                             : _mm_unpacklo_pd(w[c >> 1], w[c >> 1]);
+    const __m128i m = _mm_load_si128(reinterpret_cast<const __m128i*>(kToSum[(a >> c) & 1]));
+    sum = _mm_add_pd(sum, _mm_and_pd(wc, _mm_castsi128_pd(m)));
+  }
+  wa = _mm_cvtsd_f64(sum);
+  wb = _mm_cvtsd_f64(_mm_unpackhi_pd(sum, sum));
+#else
+  const double gx[2] = {1.0 - f[0], f[0]}, gy[2] = {1.0 - f[1], f[1]}, gz[2] = {1.0 - f[2], f[2]};
+  wa = wb = 0.0;
+  for (int c = 0; c < 8; ++c) {
+    const double w = gx[c & 1] * gy[(c >> 1) & 1] * gz[(c >> 2) & 1];
+    const bool is_a = (a >> c) & 1;
+    wa += is_a ? w : 0.0;
+    wb += is_a ? 0.0 : w;
+  }
+#endif
+}
+
+}  // namespace
+
+namespace detail {
+
+// Out of line, so that the uniform cells' path needs no frame.
 [[gnu::noinline]] int weighted_label(const int l[8], const double f[3]) {
   double w[8];
   const double gx[2] = {1.0 - f[0], f[0]}, gy[2] = {1.0 - f[1], f[1]}, gz[2] = {1.0 - f[2], f[2]};
@@ -66,166 +101,50 @@ inline int mixed_label(const int l[8], const double w[8]) {
   return mixed_label(l, w);
 }
 
-// weighted_label() of the corner labels packed one byte each in x (corner c in byte c).
 [[gnu::noinline]] int weighted_label_bytes(std::uint64_t x, const double f[3]) {
+  // mixed_label's two-label case on the bytes: la = byte 0, lb the first other byte, and the
+  // bit sets of their corners by byte comparisons.
+  const int la = int(x & 0xff);
+  unsigned a = 0, b = 0;
+  int lb = la;
+#if defined(__SSE2__)
+  const __m128i v = _mm_cvtsi64_si128(std::int64_t(x));
+  a = unsigned(_mm_movemask_epi8(_mm_cmpeq_epi8(v, _mm_set1_epi8(char(la))))) & 0xff;
+  lb = int((x >> (8 * std::countr_zero(~a & 0xffu))) & 0xff);  // a != 0xff: a mixed cell
+  b = unsigned(_mm_movemask_epi8(_mm_cmpeq_epi8(v, _mm_set1_epi8(char(lb))))) & 0xff;
+#endif
+  if ((a | b) == 0xff) {
+    double wa, wb;
+    two_label_sums(f, a, wa, wb);
+    return (wb > wa || (wb == wa && lb < la)) ? lb : la;
+  }
   int l[8];
   for (int c = 0; c < 8; ++c) l[c] = int((x >> (8 * c)) & 0xff);
   return weighted_label(l, f);
 }
 
-}  // namespace
+}  // namespace detail
 
-[[gnu::always_inline]] inline bool LabelImageOracle::cell_of(const Point3& p, long i0[3],
-                                                             double f[3]) const {
-  // Voxel centres at integers: u = (p - origin) / spacing as a product by the reciprocal, and a
-  // floor by truncation (libm's floor, no SSE4.1 in the baseline ISA, and the division were the
-  // critical path). x and y in one SSE2 register: the same correctly rounded operations as the
-  // scalar z, lane by lane (u in (-1, kMaxVoxelsPerAxis], so truncation to 32 bits is exact).
-#if defined(__SSE2__)
-  static_assert(kMaxVoxelsPerAxis < (std::size_t(1) << 31));
-  const __m128d uxy = _mm_mul_pd(_mm_sub_pd(_mm_loadu_pd(&p.x), _mm_loadu_pd(image_.origin.data())),
-                                 _mm_loadu_pd(inv_spacing_));
-  const double uz = (p.z - image_.origin[2]) * inv_spacing_[2];
-  const __m128d in = _mm_and_pd(_mm_cmpgt_pd(uxy, _mm_set1_pd(-1.0)),
-                                _mm_cmplt_pd(uxy, _mm_loadu_pd(dims_d_)));
-  if (_mm_movemask_pd(in) != 3 || !(uz > -1.0 && uz < dims_d_[2])) return false;  // and NaN
-  const __m128d txy = _mm_cvtepi32_pd(_mm_cvttpd_epi32(uxy));
-  const __m128d ixy = _mm_sub_pd(txy, _mm_and_pd(_mm_cmpgt_pd(txy, uxy), _mm_set1_pd(1.0)));
-  _mm_storeu_pd(f, _mm_sub_pd(uxy, ixy));
-  const __m128i ij = _mm_cvttpd_epi32(ixy);
-  i0[0] = _mm_cvtsi128_si32(ij);
-  i0[1] = _mm_cvtsi128_si32(_mm_shuffle_epi32(ij, 1));
-  const long tz = long(uz);
-  i0[2] = tz - long(double(tz) > uz);
-  f[2] = uz - double(i0[2]);
-#else
-  for (std::size_t i = 0; i < 3; ++i) {
-    const double u = (p[i] - image_.origin[i]) * inv_spacing_[i];
-    if (!(u > -1.0 && u < dims_d_[i])) return false;  // also rejects NaN
-    const long t = long(u);
-    i0[i] = t - long(double(t) > u);
-    f[i] = u - double(i0[i]);
-  }
-#endif
-  return true;
-}
-
-template <class T>
-int LabelImageOracle::cell_label(const T* lab, const long i0[3], const double f[3]) const {
+int LabelImageOracle::border_cell_label(const long i0[3], const double f[3]) const {
   const auto& dm = image_.dims;
   int l[8];
-  if (interior_cell(i0)) {
-    // Interior cells (the common case): the eight corner labels by strides.
-    const std::size_t sy = dm[0], sz = dm[0] * dm[1];
-    const T* v = lab + image_.index(std::size_t(i0[0]), std::size_t(i0[1]), std::size_t(i0[2]));
-    if constexpr (sizeof(T) == 1) {
-      // The eight bytes in one word (corner c in byte c): the uniform test is one comparison,
-      // and no array is stored and reloaded on the way.
-      std::uint16_t r[4];
-      std::memcpy(&r[0], v, 2);
-      std::memcpy(&r[1], v + sy, 2);
-      std::memcpy(&r[2], v + sz, 2);
-      std::memcpy(&r[3], v + sz + sy, 2);
-      const std::uint64_t x = std::uint64_t(r[0]) | std::uint64_t(r[1]) << 16 |
-                              std::uint64_t(r[2]) << 32 | std::uint64_t(r[3]) << 48;
-      const std::uint64_t l0 = x & 0xff;
-      if (x == l0 * 0x0101010101010101ULL) return int(l0);  // one label, no weights
-      return weighted_label_bytes(x, f);
-    } else {
-      l[0] = v[0], l[1] = v[1], l[2] = v[sy], l[3] = v[sy + 1];
-      l[4] = v[sz], l[5] = v[sz + 1], l[6] = v[sz + sy], l[7] = v[sz + sy + 1];
-      if (l[0] == l[1] && l[0] == l[2] && l[0] == l[3] && l[0] == l[4] && l[0] == l[5] &&
-          l[0] == l[6] && l[0] == l[7])
-        return l[0];
+  for (int c = 0; c < 8; ++c) {  // corners outside the image count as label 0
+    long idx[3];
+    bool in = true;
+    for (std::size_t i = 0; i < 3; ++i) {
+      idx[i] = i0[i] + ((c >> i) & 1);
+      in = in && idx[i] >= 0 && idx[i] < long(dm[i]);
     }
-  } else {
-    for (int c = 0; c < 8; ++c) {  // corners outside the image count as label 0
-      long idx[3];
-      bool in = true;
-      for (std::size_t i = 0; i < 3; ++i) {
-        idx[i] = i0[i] + ((c >> i) & 1);
-        in = in && idx[i] >= 0 && idx[i] < long(dm[i]);
-      }
-      l[c] = in ? int(lab[image_.index(std::size_t(idx[0]), std::size_t(idx[1]), std::size_t(idx[2]))]) : 0;
-    }
+    l[c] = in ? voxel(image_.index(std::size_t(idx[0]), std::size_t(idx[1]), std::size_t(idx[2]))) : 0;
   }
-  return weighted_label(l, f);
-}
-
-// (Always inlined: it is the sampled walk's per-sample label, where a call cost 0.4% of an
-// image run's instructions.)
-template <class T>
-[[gnu::always_inline]] inline int LabelImageOracle::trilinear_label_in(const T* lab,
-                                                                      const Point3& p) const {
-  long i0[3];
-  double f[3];
-  return cell_of(p, i0, f) ? cell_label(lab, i0, f) : 0;
+  return detail::weighted_label(l, f);
 }
 
 int LabelImageOracle::trilinear_label(const Point3& p) const {
   return lab8_.empty() ? trilinear_label_in(lab16_.data(), p) : trilinear_label_in(lab8_.data(), p);
 }
 
-std::size_t LabelImageOracle::sampled_walk(const Point3& a, const Point3& b, Intersection* out,
-                                           std::size_t capacity, bool count_all) const {
-  return lab8_.empty() ? sampled_walk_in(lab16_.data(), a, b, out, capacity, count_all)
-                       : sampled_walk_in(lab8_.data(), a, b, out, capacity, count_all);
-}
-
-template <class T>
-std::size_t LabelImageOracle::sampled_walk_in(const T* lab, const Point3& a, const Point3& b,
-                                              Intersection* out, std::size_t capacity,
-                                              bool count_all) const {
-  const Point3 d = b - a;
-  const double len = norm(d);
-  if (!(len > 0)) return 0;
-  // Outside the box every label is 0: sample only the part inside (and the end b).
-  const auto span = clip_to_box(a, b, box_, 0.0, 1.0);
-  if (!span) return 0;
-  const double t0 = span->first, t1 = span->second;
-  double voxels = 0;  // length of the clipped part in voxel units (largest axis)
-  for (std::size_t i = 0; i < 3; ++i)
-    voxels = std::max(voxels, std::abs(d[i]) * (t1 - t0) / image_.spacing[i]);
-  const long steps = std::max(1L, long(std::ceil(2.0 * voxels)));
-  const double tol = accuracy() / len;  // bisection stops at this parameter width
-  std::size_t found = 0;
-  double prev_t = 0.0;
-  int prev_l = trilinear_label_in(lab, a);
-  auto at = [&](double t) { return t == 1.0 ? b : a + t * d; };
-  // Sample s: t0, steps - 1 points evenly between, t1, then b.
-  auto sample_t = [&](long s) {
-    return s == 0 ? t0 : s <= steps ? t0 + (t1 - t0) * double(s) / double(steps) : 1.0;
-  };
-  for (long s = 0; s <= steps + 1; ++s) {
-    const double t = sample_t(s);
-    if (t <= prev_t && s > 0) continue;
-    if (t == 0.0) continue;  // a itself (the segment starts inside the box): prev_l
-    const int l = trilinear_label_in(lab, at(t));
-    while (l != prev_l) {
-      // label(lo) == prev_l, label(hi) != prev_l.
-      double lo = prev_t, hi = t;
-      int lhi = l;
-      refine_change(a, d, b, prev_l, tol, lo, hi, lhi);
-      if (found < capacity) {
-        Intersection& r = out[found];
-        r.t = 0.5 * (lo + hi);
-        r.point = at(r.t);
-        r.patch = pair_patch_id(prev_l, lhi);
-        r.label_before = prev_l;
-        r.label_after = lhi;
-      }
-      ++found;
-      if (!count_all && found >= capacity) return found;
-      prev_t = hi;
-      prev_l = lhi;
-    }
-    prev_t = t;
-  }
-  return found;
-}
-
-
-bool LabelImageOracle::two_label_cell(const Point3& p, TwoLabelCell& cell) const {
+bool LabelImageOracle::two_label_cell(const Point3& p, TwoLabelCell& cell, double& margin) const {
   const auto& dm = image_.dims;
   double f[3];
   if (!cell_of(p, cell.i0, f) || !interior_cell(cell.i0)) return false;  // interior cells only
@@ -237,12 +156,20 @@ bool LabelImageOracle::two_label_cell(const Point3& p, TwoLabelCell& cell) const
   // mixed_label's two-label test: la = l[0], lb the first other label, nothing else.
   cell.la = cell.l[0];
   cell.lb = cell.la;
+  cell.a = 1;
   for (int k = 1; k < 8; ++k) {
-    if (cell.l[k] == cell.la) continue;
+    if (cell.l[k] == cell.la) {
+      cell.a |= 1u << k;
+      continue;
+    }
     if (cell.lb == cell.la) cell.lb = cell.l[k];
     if (cell.l[k] != cell.lb) return false;
   }
-  return cell.lb != cell.la;
+  if (cell.lb == cell.la) return false;
+  double wa, wb;
+  two_label_sums(f, cell.a, wa, wb);
+  margin = wb - wa;
+  return true;
 }
 
 bool LabelImageOracle::cell_margin(const TwoLabelCell& cell, const Point3& p, double& margin) const {
@@ -250,15 +177,8 @@ bool LabelImageOracle::cell_margin(const TwoLabelCell& cell, const Point3& p, do
   double f[3];
   if (!cell_of(p, i0, f) || i0[0] != cell.i0[0] || i0[1] != cell.i0[1] || i0[2] != cell.i0[2])
     return false;
-  // The weights and sums of trilinear_label_in / mixed_label, in the same order.
-  const double gx[2] = {1.0 - f[0], f[0]}, gy[2] = {1.0 - f[1], f[1]}, gz[2] = {1.0 - f[2], f[2]};
-  double wa = 0.0, wb = 0.0;
-  for (int k = 0; k < 8; ++k) {
-    const double w = gx[k & 1] * gy[(k >> 1) & 1] * gz[(k >> 2) & 1];
-    const bool is_a = cell.l[k] == cell.la;
-    wa += is_a ? w : 0.0;
-    wb += is_a ? 0.0 : w;
-  }
+  double wa, wb;
+  two_label_sums(f, cell.a, wa, wb);  // the weights and sums of trilinear_label_in
   margin = wb - wa;  // exact sign: zero iff wb == wa
   return true;
 }
@@ -344,8 +264,8 @@ void LabelImageOracle::refine_change(const Point3& a, const Point3& d, const Poi
     // bisection; every tested point's label is still exactly label(at(t)).
     if (lo_in < 0) locate(lo, lo_in, g_lo);
     if (lo_in == 0) {  // the cell of lo, anew
-      have_cell = two_label_cell(at(lo), cell);
-      locate(lo, lo_in, g_lo);
+      have_cell = two_label_cell(at(lo), cell, g_lo);
+      lo_in = have_cell ? 1 : 0;
       hi_in = -1;
     }
     if (lo_in == 1 && hi_in < 0) locate(hi, hi_in, g_hi);

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <random>
@@ -438,4 +439,31 @@ TEST_CASE("label_image_oracle: labels above 255 (16-bit lookups) give the same l
     CHECK(mismatches == 0);
     CHECK(nonzero > 1000);
   }
+}
+
+TEST_CASE("label_image_oracle: labels above 255 give the same sampled walk crossings") {
+  // The 8-bit and 16-bit label copies take separate paths through the sampled walk (two samples
+  // per register): relabeled as in the test above, every crossing has the same parameter bits
+  // and the mapped labels.
+  const LabelImage a = make_image();
+  LabelImage b = a;
+  const std::map<int, int> to = {{0, 0}, {1, 300}, {2, 301}, {3, 4000}};
+  for (auto& l : b.labels) l = to.at(l);
+  const LabelImageOracle oa(a), ob(b);
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<double> u(-1.2, 1.2);
+  int crossings = 0;
+  for (int n = 0; n < 3000; ++n) {
+    const Point3 p{u(rng), u(rng), u(rng)}, q{u(rng), u(rng), u(rng)};
+    Intersection xa[16], xb[16];
+    const std::size_t na = oa.intersect_all(p, q, xa, 16), nb = ob.intersect_all(p, q, xb, 16);
+    REQUIRE(na == nb);
+    for (std::size_t i = 0; i < std::min<std::size_t>(na, 16); ++i) {
+      CHECK(xa[i].t == xb[i].t);
+      CHECK(to.at(xa[i].label_before) == xb[i].label_before);
+      CHECK(to.at(xa[i].label_after) == xb[i].label_after);
+    }
+    crossings += int(na);
+  }
+  CHECK(crossings > 1000);
 }

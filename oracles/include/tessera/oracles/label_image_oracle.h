@@ -122,9 +122,10 @@ class LabelImageOracle final : public Oracle {
     long i0[3];
     int l[8];
     int la, lb;
+    unsigned a;  ///< bit k set: l[k] == la
   };
-  /// The cell of p if it is such a cell.
-  bool two_label_cell(const Point3& p, TwoLabelCell& cell) const;
+  /// The cell of p if it is such a cell, and the margin at p (as cell_margin).
+  bool two_label_cell(const Point3& p, TwoLabelCell& cell, double& margin) const;
   /// The margin wb - wa at p, computed as trilinear_label does; false if p is not in `cell`.
   bool cell_margin(const TwoLabelCell& cell, const Point3& p, double& margin) const;
   /// A root in [0, span] of the margin's cubic along p + s d (p in `cell`, margin g0 at p, the
@@ -151,6 +152,14 @@ class LabelImageOracle final : public Oracle {
   /// The trilinear label in cell i0 (from cell_of) at fractions f.
   template <class T>
   int cell_label(const T* lab, const long i0[3], const double f[3]) const;
+  /// The trilinear label at fractions f in the interior cell whose lowest corner is voxel v.
+  template <class T>
+  int interior_label(const T* v, const double f[3]) const;
+  /// cell_label of a cell that is not interior (corners outside the image count as label 0).
+  int border_cell_label(const long i0[3], const double f[3]) const;
+  /// The sampled walk's samples and their labels, two at a time (label_image_sampled_walk.cpp).
+  template <class T>
+  struct SamplePairs;
   /// Label of voxel number idx (x fastest) from the compact copy.
   int voxel(std::size_t idx) const { return lab8_.empty() ? int(lab16_[idx]) : int(lab8_[idx]); }
 
