@@ -69,6 +69,17 @@ void check_memory(std::size_t n, int dim, const std::string& what) {
   }
 }
 
+// Runs `insert`, prefixing the triangulation's InvalidInput (all points coplanar, a NaN
+// weight) with the input it came from.
+template <class F>
+auto named(const std::string& source, F&& insert) {
+  try {
+    return insert();
+  } catch (const InvalidInput& e) {
+    throw InvalidInput(source + ": " + e.what());
+  }
+}
+
 int run(const Options& o) {
   tools::configure_logging(o.quiet);
   if (o.dim != 3 && o.dim != 4) throw tools::UsageError("--dim " + std::to_string(o.dim) + ": expected 3 or 4");
@@ -91,6 +102,7 @@ int run(const Options& o) {
     if (o.weighted) ps.weights = delaunay::random_weights(*o.random, o.max_weight, o.seed);
   }
   log::progress("tessera-delaunay: ", ps.size(), " points, dim ", o.dim, o.weighted ? ", weighted" : "");
+  const std::string source = o.input.empty() ? "--random " + std::to_string(*o.random) : o.input;
   kernel::reset_predicate_stats();
 
   nlohmann::json j;
@@ -105,12 +117,14 @@ int run(const Options& o) {
                                           : delaunay::Triangulation3::Kind::delaunay);
     Timer ti;
     // ids[i] is the vertex of input point i (the batch numbers vertices in insertion order).
-    const std::vector<Index> ids = o.weighted ? t.insert(std::span<const WeightedPoint3>(ps.weighted_points3()))
-                                              : t.insert(std::span<const Point3>(ps.points3));
+    const std::vector<Index> ids = named(source, [&] {
+      return o.weighted ? t.insert(std::span<const WeightedPoint3>(ps.weighted_points3()))
+                        : t.insert(std::span<const Point3>(ps.points3));
+    });
     seconds_insert = ti.seconds();
     const auto s = t.stats();
     if (s.pending > 0 || s.finite_cells == 0)
-      throw InvalidInput("all points lie in one plane (no tetrahedron can be formed)");
+      throw InvalidInput(source + ": all points lie in one plane (no tetrahedron can be formed)");
     j["vertices"] = s.vertices;
     j["hidden_points"] = s.hidden_points;
     j["duplicates"] = s.duplicates;
@@ -148,11 +162,14 @@ int run(const Options& o) {
     to.seed = o.seed;
     delaunay::Triangulation4 t(to);
     Timer ti;
-    t.insert(std::span<const Point4>(ps.points4), std::span<const double>(ps.weights));
+    named(source, [&] {
+      t.insert(std::span<const Point4>(ps.points4), std::span<const double>(ps.weights));
+      return 0;
+    });
     seconds_insert = ti.seconds();
     const auto s = t.stats();
     if (s.pending > 0 || s.finite_cells == 0)
-      throw InvalidInput("all points lie in one 3-flat (no 4-simplex can be formed)");
+      throw InvalidInput(source + ": all points lie in one 3-flat (no 4-simplex can be formed)");
     j["vertices"] = s.vertices;
     j["hidden_points"] = s.hidden_points;
     j["duplicates"] = s.duplicates;
@@ -192,7 +209,7 @@ int main(int argc, char** argv) {
   CLI::App app{"tessera-delaunay: 3D/4D Delaunay and regular triangulation of points"};
   app.add_option("--input", o.input, ".xyz file: 'x y z [w]' (3D) or 'x y z t [w]' (4D) per line");
   app.add_option("--random", o.random, "triangulate N random points instead of a file")->check(tools::positive_integer);
-  app.add_option("--seed", o.seed, "seed of --random (default 1)");
+  app.add_option("--seed", o.seed, "seed of --random (default 1)")->check(tools::nonnegative_integer);
   app.add_option("--distribution", o.distribution, "uniform|gaussian|sphere|grid (default uniform)");
   app.add_option("--dim", o.dim, "3 or 4 (default 3)");
   app.add_flag("--weighted", o.weighted, "regular triangulation: the last column is the weight (squared radius)");

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <sstream>
@@ -17,6 +18,7 @@
 #include "tessera/common/log.h"
 #include "tessera/common/resources.h"
 #include "tessera/io/image.h"
+#include "tessera/io/io_util.h"
 #include "tessera/io/surface.h"
 #include "tessera/io/tet_mesh.h"
 #include "tessera/kernel/predicate_stats.h"
@@ -46,6 +48,7 @@ struct Options {
   double bounding_radius = 0;
   refine::MeshOptions mesh;
   bool list_implicit = false, quiet = false;
+  bool bounding_radius_given = false;  // --bounding-radius on the command line (0 or NaN is an error, not "unset")
   bool auto_vertex_budget = false;  // no --max-vertices: the budget was derived from memory
 };
 
@@ -69,6 +72,8 @@ std::unique_ptr<oracles::Oracle> make_oracle(const Options& o) {
                     int(!o.image.empty());
   if (given != 1)
     throw tools::UsageError("give exactly one domain: --implicit NAME, --implicit-expr EXPR, --surface FILE (repeatable) or --image FILE");
+  if (o.bounding_radius_given && !(o.bounding_radius > 0 && std::isfinite(o.bounding_radius)))
+    throw tools::UsageError("--bounding-radius " + std::to_string(o.bounding_radius) + ": must be finite and > 0");
   if (!o.implicit.empty()) {
     oracles::ImplicitOptions io;
     if (o.bounding_radius > 0) io.bounding_sphere = {{0, 0, 0}, o.bounding_radius};
@@ -81,7 +86,14 @@ std::unique_ptr<oracles::Oracle> make_oracle(const Options& o) {
     io.bounding_sphere = {{0, 0, 0}, o.bounding_radius};
     return std::make_unique<oracles::ImplicitOracle>(oracles::ImplicitOracle::from_expression(o.implicit_expr, io));
   }
-  if (o.surfaces.size() == 1) return std::make_unique<oracles::SurfaceOracle>(io::read_surface(o.surfaces[0]));
+  if (o.surfaces.size() == 1) {
+    TriangleSurface s = io::read_surface(o.surfaces[0]);
+    try {  // the oracle's checks (closed, manifold, ...) do not know the file: name it
+      return std::make_unique<oracles::SurfaceOracle>(std::move(s));
+    } catch (const InvalidInput& e) {
+      throw InvalidInput("--surface " + o.surfaces[0] + ": " + e.what());
+    }
+  }
   if (!o.surfaces.empty()) {  // several closed surfaces: label 1 + index of the innermost one
     std::vector<TriangleSurface> list;
     oracles::NestedSurfaceOptions no;
@@ -138,7 +150,9 @@ oracles::LabelSizes label_sizes(const Options& o) {
   }
   if (!o.label_size_file.empty()) {
     std::ifstream in(o.label_size_file);
-    if (!in) throw tools::UsageError("--label-cell-size-file " + o.label_size_file + ": cannot open");
+    std::error_code ec;
+    if (!in || std::filesystem::is_directory(o.label_size_file, ec))  // a directory opens, reads as empty
+      throw tools::UsageError("--label-cell-size-file " + o.label_size_file + ": cannot open");
     std::string line;
     for (int n = 1; std::getline(in, line); ++n) {
       const auto hash = line.find('#');
@@ -150,7 +164,7 @@ oracles::LabelSizes label_sizes(const Options& o) {
       double s;
       const std::string where = o.label_size_file + ":" + std::to_string(n);
       if (!parse_label_size(line, ' ', l, s))
-        throw tools::UsageError(where + ": expected 'L S' with an integer label L >= 1 and a size S > 0, got '" + line + "'");
+        throw tools::UsageError(where + ": expected 'L S' with an integer label L >= 1 and a size S > 0, got '" + io::detail::printable(line) + "'");
       add(l, s, where);
     }
   }
@@ -350,7 +364,7 @@ int main(int argc, char** argv) {
   app.add_flag("--surface-only", o.mesh.surface_only, "mesh the surface only");
   app.add_option("--optimize", o.optimize, "optimizers, comma-separated: odt,lloyd,perturb,exude (run in that order)");
   app.add_option("--optimize-max-seconds", o.optimize_seconds, "time limit of the optimizers together (default: none)");
-  app.add_option("--seed", o.mesh.seed, "seed of randomized choices");
+  app.add_option("--seed", o.mesh.seed, "seed of randomized choices")->check(tools::nonnegative_integer);
   app.add_option("--max-vertices", o.mesh.budget.max_vertices,
                  "vertex budget (status 'vertex budget' when reached; default: what fits in 80% of the "
                  "usable memory at 2 KiB per vertex, at most 50 million)")
@@ -361,6 +375,7 @@ int main(int argc, char** argv) {
   app.add_option("--stats-json", o.stats_json, "write statistics as JSON");
   app.add_flag("--quiet", o.quiet, "no progress on stderr");
   if (const auto status = tools::parse_command_line(app, argc, argv, "tessera-mesh")) return *status;
+  o.bounding_radius_given = app.count("--bounding-radius") > 0;
   if (app.count("--max-vertices") == 0) o.auto_vertex_budget = memory_vertex_budget(o.mesh.budget.max_vertices);
   return tools::run_tool("tessera-mesh", [&] { return run(o); });
 }

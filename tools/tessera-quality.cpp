@@ -36,6 +36,10 @@ int main(int argc, char** argv) {
     if (!stats_json.empty()) tools::write_json(stats_json, j);
     if (!histogram.empty()) tools::write_histogram_svg(histogram, q, file);
     if (!quiet) tools::print_quality(q, mesh.vertices.size());
-    return q.inverted_cells == 0 ? tools::kOk : tools::kInvalidResult;
+    if (q.inverted_cells == 0) return tools::kOk;
+    // Exit 3 said nothing (with --quiet, nothing at all): name the failure on stderr.
+    std::fprintf(stderr, "tessera-quality: validation failed: %s: %zu of %zu cells are inverted or flat (volume <= 0)\n", file.c_str(),
+                 std::size_t(q.inverted_cells), mesh.tets.size());
+    return tools::kInvalidResult;
   });
 }

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "tool_support.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 
@@ -28,11 +29,28 @@ int run_tool(const char* tool, const std::function<int()>& body) {
   }
 }
 
-std::string positive_integer(const std::string& value) {
+namespace {
+// "" when `value` is decimal digits of a number <= 2^64 - 1; else what is wrong ("" kind).
+std::string unsigned_digits(const std::string& value, const char* kind) {
   const bool digits = !value.empty() && value.find_first_not_of("0123456789") == std::string::npos;
-  if (digits && value.find_first_not_of('0') != std::string::npos) return {};
-  return "expected a positive integer, got '" + value + "'";
+  if (!digits) return std::string("expected a ") + kind + " integer, got '" + value + "'";
+  // CLI11 saturates a larger number to 2^64 - 1 without a word: say so instead.
+  const std::string max = "18446744073709551615";
+  const std::size_t lead = std::min(value.find_first_not_of('0'), value.size());
+  const std::string v = value.substr(lead);
+  if (v.size() > max.size() || (v.size() == max.size() && v > max))
+    return "'" + value + "' is out of range (at most " + max + ")";
+  return {};
 }
+}  // namespace
+
+std::string positive_integer(const std::string& value) {
+  std::string why = unsigned_digits(value, "positive");
+  if (why.empty() && value.find_first_not_of('0') == std::string::npos) why = "expected a positive integer, got '" + value + "'";
+  return why;
+}
+
+std::string nonnegative_integer(const std::string& value) { return unsigned_digits(value, "non-negative"); }
 
 std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv, const char* tool) {
   try {

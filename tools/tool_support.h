@@ -32,8 +32,12 @@ int run_tool(const char* tool, const std::function<int()>& body);
 std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv, const char* tool);
 
 /// CLI11 check for counts: the value must be a positive decimal integer ("" when it is, else the
-/// message). Needed because CLI11 converts "-5" into a size_t by wrapping it.
+/// message; at most 2^64 - 1). Needed because CLI11 converts "-5" into a size_t by wrapping it.
 std::string positive_integer(const std::string& value);
+
+/// CLI11 check for seeds: a decimal integer in [0, 2^64 - 1] ("" when it is, else the message).
+/// CLI11 wraps "-1" and saturates "99999999999999999999" into a uint64_t silently.
+std::string nonnegative_integer(const std::string& value);
 
 /// Per-predicate counters as JSON: {"orient3d": {"calls":..,"filter_failures":..,"exact":..,
 /// "perturbed":..}, ...}, predicates with zero calls omitted.

@@ -21,9 +21,14 @@ LabelImage read_inr(const std::string& path) { return parse_inr(detail::read_fil
 
 LabelImage parse_inr(std::string_view raw, const std::string& path) {
   if (raw.empty()) fail(path, "empty file");
+  // A gzip file is inflated twice: a peek at the header, then exactly the header and the voxels
+  // it announces. Inflating it whole made 4 MB of gzip (a 16^3 image and 4 GiB of trailing
+  // zeros) take 8 GiB of memory.
+  const bool gz = detail::is_gzip(raw);
+  constexpr std::size_t kMaxHeader = std::size_t(1) << 20;
   std::string inflated;
-  if (detail::is_gzip(raw)) inflated = detail::gunzip(raw, std::numeric_limits<std::size_t>::max(), path);
-  const std::string_view file = inflated.empty() ? raw : std::string_view(inflated);
+  if (gz) inflated = detail::gunzip(raw, kMaxHeader, path, false);
+  std::string_view file = gz ? std::string_view(inflated) : raw;
   if (file.size() < kMagic.size() || file.substr(0, kMagic.size()) != kMagic)
     fail(path, "bad magic: not an INRIMAGE-4 file");
   // The header is a whole number of 256-byte blocks ending with "##}\n".
@@ -118,6 +123,11 @@ LabelImage parse_inr(std::string_view raw, const std::string& path) {
   if (!detail::checked_volume(img.dims.data(), 3, std::numeric_limits<std::size_t>::max() / 8, count))
     fail(path, "image sizes overflow");
   const std::size_t bytes = count * voxel_size(vt);
+  if (gz) {
+    if (bytes > std::numeric_limits<std::size_t>::max() - header_end) fail(path, "image sizes overflow");
+    inflated = detail::gunzip(raw, header_end + bytes, path);
+    file = inflated;
+  }
   std::string_view data = file.substr(header_end);
   if (data.size() < bytes)
     fail(path, "header/data size mismatch: header says " + std::to_string(bytes) + " bytes of voxels, file has " +

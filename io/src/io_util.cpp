@@ -19,7 +19,13 @@ namespace tessera::io::detail {
 
 std::string read_file(const std::string& path) {
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw InvalidInput("cannot open file '" + path + "': it is a directory");
+  const auto type = std::filesystem::status(path, ec).type();
+  if (type == std::filesystem::file_type::directory) throw InvalidInput("cannot open file '" + path + "': it is a directory");
+  // A device never ends (/dev/zero, /dev/urandom: a NRRD 'data file' may name one): reading it
+  // whole filled memory. Regular files and pipes are read.
+  if (type == std::filesystem::file_type::character || type == std::filesystem::file_type::block ||
+      type == std::filesystem::file_type::socket)
+    throw InvalidInput("cannot open file '" + path + "': not a regular file (a device or socket)");
   // A C FILE* with one fread of the whole size: the fastest portable whole-file read.
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(path.c_str(), "rb"), &std::fclose);
   if (!f) throw InvalidInput("cannot open file '" + path + "'");
@@ -91,12 +97,30 @@ std::string directory_of(const std::string& path) {
   return slash == std::string::npos ? std::string() : path.substr(0, slash + 1);
 }
 
-void fail(const std::string& where, std::size_t line, const std::string& what) {
-  if (line == 0) throw InvalidInput(where + ": " + what);
-  throw InvalidInput(where + ":" + std::to_string(line) + ": " + what);
+std::string printable(const std::string& what) {
+  constexpr std::size_t kMaxWhat = 300;
+  std::string out;
+  for (const char c : what) {
+    if (out.size() >= kMaxWhat) return out + "...";
+    const auto u = static_cast<unsigned char>(c);
+    if (u < 0x20 || u == 0x7f) {
+      const char* hex = "0123456789abcdef";
+      out += "\\x";
+      out += hex[u >> 4];
+      out += hex[u & 15];
+    } else {
+      out += c;
+    }
+  }
+  return out;
 }
 
-void fail(const std::string& where, const std::string& what) { throw InvalidInput(where + ": " + what); }
+void fail(const std::string& where, std::size_t line, const std::string& what) {
+  if (line == 0) throw InvalidInput(where + ": " + printable(what));
+  throw InvalidInput(where + ":" + std::to_string(line) + ": " + printable(what));
+}
+
+void fail(const std::string& where, const std::string& what) { throw InvalidInput(where + ": " + printable(what)); }
 
 bool is_gzip(std::string_view data) {
   return data.size() >= 2 && static_cast<unsigned char>(data[0]) == 0x1f &&
@@ -122,7 +146,7 @@ std::string gzip_compress(std::string_view data) {
   return out;
 }
 
-std::string gunzip(std::string_view data, std::size_t max_out, const std::string& where) {
+std::string gunzip(std::string_view data, std::size_t max_out, const std::string& where, bool check_rest) {
   z_stream zs{};
   // windowBits 15 + 32: detect gzip or zlib headers automatically.
   if (inflateInit2(&zs, 15 + 32) != Z_OK) throw InternalError("zlib inflateInit2 failed");
@@ -174,7 +198,7 @@ std::string gunzip(std::string_view data, std::size_t max_out, const std::string
     if (rc != Z_OK) fail_z("corrupt gzip data");
     if (input_done() && zs.avail_out != 0) fail_z("truncated gzip data");
   }
-  if (!ended) {
+  if (!ended && check_rest) {
     // max_out was reached inside a member: inflate the rest of that member into scratch space
     // (not kept) up to its trailer, so that zlib checks its CRC-32 and length. Without this, a
     // flipped bit that still decodes, or a cut trailer, would give unchecked bytes silently.
@@ -220,7 +244,7 @@ bool TokenReader::next(std::string_view& tok) {
     } else if (is_space(c)) {
       ++pos_;
     } else if (comments_ && c == '#') {
-      while (pos_ < n && text_[pos_] != '\n') ++pos_;
+      while (pos_ < n && text_[pos_] != '\n' && text_[pos_] != '\r') ++pos_;  // to the end of the line (LF or CR)
     } else {
       std::size_t start = pos_;
       while (pos_ < n && !is_space(text_[pos_]) && !(comments_ && text_[pos_] == '#')) ++pos_;
@@ -232,7 +256,9 @@ bool TokenReader::next(std::string_view& tok) {
 }
 
 void TokenReader::skip_line() {
-  while (pos_ < text_.size() && text_[pos_] != '\n') ++pos_;
+  // A lone CR ends a line too (classic Mac files): skipping to the next LF skipped the rest of
+  // a CR-only OFF file ("truncated file: 0 of 6 vertices").
+  while (pos_ < text_.size() && text_[pos_] != '\n' && text_[pos_] != '\r') ++pos_;
 }
 
 std::string_view trim(std::string_view s) {

@@ -197,6 +197,7 @@ TriangleSurface parse_ply(std::string_view data, const std::string& name) {
       have_face = true;
       have_patch = patch >= 0;
     }
+    if (e.props.empty()) continue;  // records without properties hold no data (a count of 10^12 was a hang)
     for (std::uint64_t r = 0; r < e.count; ++r) {
       double c[3] = {0, 0, 0};
       int patch_value = 0;

@@ -145,8 +145,10 @@ TetMesh parse_vtu(std::string_view text, const std::string& name) {
   if (piece_end == std::string_view::npos) fail(name, "truncated file: <Piece> tag is cut");
   std::string_view ptag = text.substr(piece, piece_end - piece);
   std::int64_t npts = -1, ncells = -1;
-  if (auto a = attribute(ptag, "NumberOfPoints")) detail::parse_int64(*a, npts);
-  if (auto a = attribute(ptag, "NumberOfCells")) detail::parse_int64(*a, ncells);
+  // from_chars stores the number of a prefix ("4x" gave 4): check the whole value parses.
+  for (auto [attr, out] : {std::pair{"NumberOfPoints", &npts}, std::pair{"NumberOfCells", &ncells}})
+    if (auto a = attribute(ptag, attr); a && !detail::parse_int64(*a, *out))
+      fail(name, std::string("<Piece> has a bad ") + attr + " '" + std::string(*a) + "'");
   if (npts < 0 || ncells < 0) fail(name, "<Piece> needs NumberOfPoints and NumberOfCells");
   if (text.find("<Piece", piece_end) != std::string_view::npos) fail(name, "several <Piece> elements are not supported");
 

@@ -83,8 +83,11 @@ Index AabbTree::build_range(std::vector<BinaryNode>& out, std::vector<BuildItem>
     double best = std::numeric_limits<double>::infinity();
     int best_axis = -1, best_split = 0;
     for (std::size_t axis = 0; axis < 3; ++axis) {
-      if (!(ext[axis] > 0)) continue;
+      // A subnormal extent makes the scale infinite, an overflowed one (centroids beyond
+      // DBL_MAX / 2) makes it 0 or NaN: bin indices would then be int(NaN). Such axes take
+      // the median split.
       const double scale = kBins / ext[axis];
+      if (!(ext[axis] > 0) || !std::isfinite(ext[axis]) || !std::isfinite(scale)) continue;
       Index count[kBins] = {};
       Point3 blo[kBins], bhi[kBins];
       for (int i = 0; i < kBins; ++i)
@@ -217,8 +220,10 @@ void AabbTree::build_grid(const std::vector<Box3>& boxes) {
   }
   const Point3 ext = hi - lo;
   const double longest = std::max({ext.x, ext.y, ext.z});
-  if (!(longest > 0) || !std::isfinite(longest)) return;  // the grid stays off
   const double cell = longest / kGridCells;
+  // The grid stays off for an empty, overflowed or subnormal extent (1 / cell infinite: the
+  // cell indices would be int(NaN)).
+  if (!(longest > 0) || !std::isfinite(longest) || !std::isfinite(1.0 / cell)) return;
   grid_origin_ = lo;
   grid_inv_cell_ = 1.0 / cell;
   for (std::size_t i = 0; i < 3; ++i)

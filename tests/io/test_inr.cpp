@@ -2,6 +2,7 @@
 #include <doctest/doctest.h>
 
 #include "io_test_helpers.h"
+#include "tessera/common/resources.h"
 #include "tessera/io/image.h"
 #include "tessera/io/inr.h"
 
@@ -89,6 +90,23 @@ TEST_CASE("inr: errors") {
   z.append(252 - z.size(), '\n');
   IO_CHECK_INVALID(bad(z + "##}\n"), "xdim must be > 0");
   IO_CHECK_INVALID(bad(std::string("\x1f\x8b\x08\x00garbage", 11)), "gzip");
+}
+
+TEST_CASE("inr: gzip data beyond the voxels is not kept in memory (was a memory bomb)") {
+  // Caught bug: a .inr.gz was inflated whole before its header was read: 4 MB of gzip (a 16^3
+  // image and 4 GiB of trailing zeros) took 8 GiB. Here: the image, then 512 MiB of zeros in
+  // 32 further gzip members (built from one 16 MiB buffer).
+  write_inr(temp_path("small.inr"), sample(0, 9), InrWriteOptions{});
+  std::string gz = iod::gzip_compress(iod::read_file(temp_path("small.inr")));
+  const std::string zeros = iod::gzip_compress(std::string(std::size_t(16) << 20, '\0'));
+  for (int i = 0; i < 32; ++i) gz += zeros;
+  const std::uint64_t before = tessera::peak_rss_bytes();
+  const LabelImage img = parse_inr(gz, "bomb.inr.gz");
+  CHECK(img.labels == sample(0, 9).labels);
+  CHECK(tessera::peak_rss_bytes() < before + (std::uint64_t(128) << 20));
+  // The voxels' gzip member is still checked to its trailer.
+  std::string cut = iod::gzip_compress(iod::read_file(temp_path("small.inr")));
+  IO_CHECK_INVALID(parse_inr(cut.substr(0, cut.size() - 2), "cut.inr.gz"), "cut.inr.gz: truncated gzip data");
 }
 
 TEST_CASE("inr: random and truncated input only ever throws InvalidInput") {

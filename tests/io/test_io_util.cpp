@@ -87,8 +87,23 @@ TEST_CASE("io_util: extensions") {
   CHECK(iod::directory_of("c.nhdr") == "");
 }
 
+TEST_CASE("io_util: error messages are one printable line") {
+  // Caught bug: a token quoted from a binary file put a NUL (the message was cut there when
+  // printed), CRs or escape sequences into the one-line error; a token without line breaks put
+  // megabytes into it.
+  IO_CHECK_INVALID(iod::fail("b.mesh", 1, std::string("bad '\x01\0\r\x1b[2J'", 13)), "b.mesh:1: bad '\\x01\\x00\\x0d\\x1b[2J'");
+  try {
+    iod::fail("long.xyz", "not a number: '" + std::string(1 << 20, '7') + "'");
+  } catch (const tessera::InvalidInput& e) {
+    CHECK(std::strlen(e.what()) < 400);
+    CHECK(std::string(e.what()).find("...") != std::string::npos);
+  }
+}
+
 TEST_CASE("io_util: reading a directory or a missing file is InvalidInput") {
   IO_CHECK_INVALID(iod::read_file(TESSERA_SOURCE_DIR), "is a directory");
   IO_CHECK_INVALID(iod::read_file(io_test::temp_path("no/such/file")), "cannot open file");
   IO_CHECK_INVALID(iod::write_file(io_test::temp_path("no/such/dir/file"), "x"), "cannot open file");
+  // Caught bug: a device was read until memory ran out (/dev/zero never ends).
+  IO_CHECK_INVALID(iod::read_file("/dev/zero"), "cannot open file '/dev/zero': not a regular file");
 }

@@ -63,6 +63,10 @@ TEST_CASE("medit: errors") {
   IO_CHECK_INVALID(parse_medit(head + "Pyramids\n0\n", "k.mesh"), "k.mesh:8: unknown or unsupported keyword 'Pyramids'");
   IO_CHECK_INVALID(parse_medit("Dimension 3\nVertices\n0\n", "v.mesh"), "no MeshVersionFormatted");
   IO_CHECK_INVALID(read_medit(temp_path("missing.mesh")), "cannot open file");
+  // Caught bug: a binary .meshb given as .mesh printed "unknown or unsupported keyword '" and
+  // nothing more (the quoted token began with a NUL byte).
+  IO_CHECK_INVALID(parse_medit(std::string("\x01\0\0\0\x02\0\0\0", 8), "b.mesh"),
+                   "b.mesh:1: unknown or unsupported keyword '\\x01\\x00\\x00\\x00\\x02\\x00\\x00\\x00'");
 }
 
 TEST_CASE("medit: random and truncated input only ever throws InvalidInput") {

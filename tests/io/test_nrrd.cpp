@@ -133,6 +133,9 @@ TEST_CASE("nrrd: errors") {
   IO_CHECK_INVALID(bad("NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: gzip\n\nnot gzip data"), "corrupt gzip");
   IO_CHECK_INVALID(bad("NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\ndata file: nowhere.raw\n"), "cannot open file");
   IO_CHECK_INVALID(bad("NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nnonsense line\n"), "bad.nrrd:5: bad header line");
+  // Caught bug: a detached header naming a device read it until memory ran out (a hang).
+  IO_CHECK_INVALID(bad("NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\ndata file: /dev/zero\n"),
+                   "'/dev/zero': not a regular file");
   IO_CHECK_INVALID(bad("NRRD0004\ntype: uchar\ndimension: 3\nsizes: 100000 100000 100000\nencoding: gzip\n\nxx"),
                    "header/data size mismatch");
   IO_CHECK_INVALID(bad("NRRD0004\ntype: uchar\ndimension: 3\nsizes: 4294967296 4294967296 4294967296\n\n"), "overflow");

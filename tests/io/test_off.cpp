@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include <doctest/doctest.h>
 
+#include <algorithm>
+
 #include "io_test_helpers.h"
 #include "tessera/io/off.h"
 
@@ -26,6 +28,21 @@ TEST_CASE("off: COFF colours, comments and polygon fans") {
   using T = std::array<Index, 3>;
   std::vector<T> expect = {{0, 1, 2}, {0, 2, 3}, {0, 3, 4}, {0, 1, 5}};
   CHECK(r.triangles == expect);
+}
+
+TEST_CASE("off: CR-only and mixed line endings read like LF (COFF colours too)") {
+  // Caught bug: skip_line skipped to the next LF, i.e. the rest of a CR-only file.
+  const std::string lf = tessera::io::detail::read_file(fixture("colors.off"));
+  const TriangleSurface want = parse_off(lf, "lf.off");
+  std::string cr = lf, mixed;
+  std::replace(cr.begin(), cr.end(), '\n', '\r');
+  int k = 0;
+  for (char c : lf) mixed += c == '\n' ? (++k % 3 == 0 ? "\r" : (k % 3 == 1 ? "\r\n" : "\n")) : std::string(1, c);
+  for (const std::string& text : {cr, mixed}) {
+    const TriangleSurface r = parse_off(text, "eol.off");
+    CHECK(r.vertices == want.vertices);
+    CHECK(r.triangles == want.triangles);
+  }
 }
 
 TEST_CASE("off: counts on the header line") {

@@ -73,6 +73,18 @@ TEST_CASE("ply: errors") {
   IO_CHECK_INVALID(parse_ply(be, "big.ply"), "truncated binary PLY");
 }
 
+TEST_CASE("ply: an element without properties and a huge count is skipped at once (was a hang)") {
+  // Caught bug: records of an element without properties take no bytes, so the size check
+  // against the body let 10^12 of them through and the reader looped 10^12 times.
+  const std::string tet = tessera::io::detail::read_file(fixture("tet_be.ply"));
+  std::string junk = tet;
+  junk.insert(junk.find("end_header"), "element junk 1000000000000\n");
+  TriangleSurface s = parse_ply(junk, "junk.ply");
+  CHECK(s.triangles == parse_ply(tet, "tet.ply").triangles);
+  IO_CHECK_INVALID(parse_ply("ply\nformat ascii 1.0\nelement junk 1000000000000\nend_header\n", "j.ply"),
+                   "j.ply: no vertex element");
+}
+
 TEST_CASE("ply: random and truncated input only ever throws InvalidInput") {
   for (const char* f : {"tet_ascii.ply", "tet_be.ply", "quad_le.ply"})
     io_test::fuzz_bytes(tessera::io::detail::read_file(fixture(f)), [](std::string_view d) { parse_ply(d, "fuzz.ply"); });

@@ -50,6 +50,10 @@ TEST_CASE("vtu: errors") {
   std::string wrong = good;
   wrong.replace(wrong.find("NumberOfPoints=\"8\""), 18, "NumberOfPoints=\"9\"");
   IO_CHECK_INVALID(parse_vtu(wrong, "w.vtu"), "header/data size mismatch");
+  // Caught bug: NumberOfPoints="8x" was read as 8 (the parse of a prefix) and accepted.
+  std::string suffix = good;
+  suffix.replace(suffix.find("NumberOfPoints=\"8\""), 18, "NumberOfPoints=\"8x\"");
+  IO_CHECK_INVALID(parse_vtu(suffix, "x.vtu"), "x.vtu: <Piece> has a bad NumberOfPoints '8x'");
   std::string type = good;
   std::size_t t = type.find("Name=\"types\"");
   type.replace(type.find("10", t), 2, "12");

@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "tessera/common/error.h"
 #include "tessera/optimize/quality.h"
 
 using namespace tessera;
@@ -65,4 +66,25 @@ TEST_CASE("quality: mesh report counts labels, volume and histogram") {
   std::size_t total = 0;
   for (auto h : r.dihedral_histogram) total += h;
   CHECK(total == 12);
+}
+
+TEST_CASE("quality: meshes beyond the double range are refused, not measured wrong") {
+  // Caught bug: tessera-quality reported a tetrahedron at 1e308 with volume inf and a minimum
+  // dihedral of 180 above a maximum of 0 (exit 0), and one at 1e-320 as inverted.
+  for (const double s : {1e308, 1e-320, 0x1p101, 0x1p-101}) {
+    TetMesh m;
+    m.vertices = {{0, 0, 0}, {s, 0, 0}, {0, s, 0}, {0, 0, s}};
+    m.tets = {{0, 1, 2, 3}};
+    m.tet_labels = {1};
+    INFO("scale " << s);
+    CHECK_THROWS_WITH_AS(mesh_quality(m), doctest::Contains("outside the supported scale"), InvalidInput);
+  }
+  // Inside the range a power-of-two scale changes the angles not at all.
+  TetMesh m;
+  m.vertices = {{0, 0, 0}, {0x1p99, 0, 0}, {0, 0x1p99, 0}, {0, 0, 0x1p99}};
+  m.tets = {{0, 1, 2, 3}};
+  m.tet_labels = {1};
+  const QualityReport r = mesh_quality(m);
+  CHECK(r.inverted_cells == 0);
+  CHECK(r.min_dihedral_deg == doctest::Approx(54.7356).epsilon(1e-4));
 }

@@ -252,3 +252,23 @@ TEST_CASE("aabb_tree: query_pairs visits each pair of meeting boxes once, and no
   CHECK(pairs == 1);
   CHECK_FALSE(touching.query_pairs([&](Index, Index) { return false; }));
 }
+
+TEST_CASE("aabb_tree: subnormal and overflowing extents build and answer queries") {
+  // Caught bug: an octahedron with coordinates 1e-310 crashed tessera-mesh --surface: the SAH
+  // bin scale kBins / extent was infinite, its bin index int(NaN) (UBSan: index -2147483648).
+  // Centroid sums beyond DBL_MAX overflow to infinity the same way; the grid's 1 / cell too.
+  for (const double scale : {1e-310, 4e-320, 1.5e308}) {
+    Soup soup = random_soup(300, 7);
+    for (auto& b : soup.boxes) b = {scale * b.lo, scale * b.hi};
+    AabbTree tree;
+    tree.build(soup.boxes, 0.0);
+    const double r = std::min(2 * scale, std::numeric_limits<double>::max());  // a finite box
+    const Box3 all{{-r, -r, -r}, {r, r, r}};
+    std::set<Index> seen;
+    tree.query_box(all, [&](Index p) {
+      seen.insert(p);
+      return true;
+    });
+    CHECK(seen.size() == soup.boxes.size());
+  }
+}

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "tessera/common/error.h"
 #include "tessera/oracles/surface_oracle.h"
 #include "tessera/refine/mesher.h"
 
@@ -120,4 +121,35 @@ TEST_CASE("mesher regression: axis_aligned_cube_ulp_off_face_samples") {
   CHECK(v.surface_stats.euler_characteristic == 2);
   CHECK(v.missed_crossings == 0);
   CHECK(v.volume_measure == doctest::Approx(1.0).epsilon(1e-9));
+}
+
+TEST_CASE("mesher regression: octahedron_scaled_beyond_double_range") {
+  // Caught bug: the octahedron scaled by 2^k meshed identically for |k| <= 125 and then silently
+  // wrong (other vertex counts, minimum dihedral 90 or 0 degrees at 2^135 and 2^-130), failed an
+  // assertion (2^-180) or gave a "done" mesh of 4 cells and no surface (2^260). Such a domain
+  // is refused; inside the range a power-of-two scale gives the same mesh.
+  auto octahedron = [](double s) {
+    TriangleSurface o;
+    o.vertices = {{s, 0, 0}, {-s, 0, 0}, {0, s, 0}, {0, -s, 0}, {0, 0, s}, {0, 0, -s}};
+    o.triangles = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4}, {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
+    return o;
+  };
+  auto mesh = [&](double s) {
+    const oracles::SurfaceOracle oracle(octahedron(s));
+    refine::MeshOptions opt;
+    opt.facet.size = 0.3 * s;
+    opt.facet.distance = 0.03 * s;
+    opt.cell.size = 0.3 * s;
+    return refine::mesh_domain(oracle, opt);
+  };
+  const auto unit = mesh(1);
+  for (const double s : {0x1p-90, 0x1p90}) {
+    const auto r = mesh(s);
+    CHECK(r.volume.vertices.size() == unit.volume.vertices.size());
+    CHECK(r.volume.tets == unit.volume.tets);
+  }
+  for (const double s : {0x1p-110, 0x1p110, 0x1p-1000, 1e300}) {
+    INFO("scale " << s);
+    CHECK_THROWS_WITH_AS(mesh(s), doctest::Contains("outside the supported scale"), InvalidInput);
+  }
 }

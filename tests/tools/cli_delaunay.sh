@@ -68,4 +68,12 @@ expect_stderr "expected a positive integer, got '-5'" "negative count message"
 expect_exit 2 "zero --random" -- "$T" --random 0 --quiet
 expect_exit 2 "--random beyond memory" -- "$T" --random 5000000000000 --quiet
 expect_stderr "need about .* GiB for a 3D triangulation, usable memory is" "memory message"
+# Bad-input campaign (helper-41): CLI11 wrapped '--seed -1' and saturated a count beyond 2^64
+# to 18446744073709551615 silently; the coplanar message did not name the input file.
+expect_exit 2 "negative --seed" -- "$T" --random 10 --seed -1 --quiet
+expect_stderr "expected a non-negative integer, got '-1'" "negative seed message"
+expect_exit 2 "--random beyond 2^64" -- "$T" --random 99999999999999999999999 --quiet
+expect_stderr "'99999999999999999999999' is out of range" "count out of range message"
+expect_exit 2 "coplanar input names the file" -- "$T" --input "$WORK/flat.xyz" --quiet
+expect_stderr "flat.xyz: .*plane" "coplanar message names the file"
 finish

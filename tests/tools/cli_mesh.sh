@@ -172,4 +172,45 @@ expect_exit 2 "unknown optimizer" -- "$M" --implicit sphere --optimize odt,smoot
 expect_stderr "smooth" "unknown optimizer is named"
 expect_exit 2 "optimizer on a surface mesh" -- "$M" --implicit sphere --surface-only --optimize odt --quiet
 expect_stderr "surface-only" "surface-only conflict is named"
+
+# Bad-input campaign (helper-41), each fixture named after what it caught.
+# Crash (SIGSEGV): subnormal coordinates made the AABB tree's bin index int(NaN).
+python3 - "$WORK" <<'PY'
+import sys
+V=[(1,0,0),(-1,0,0),(0,1,0),(0,-1,0),(0,0,1),(0,0,-1)]
+F=[(0,2,4),(2,1,4),(1,3,4),(3,0,4),(2,0,5),(1,2,5),(3,1,5),(0,3,5)]
+for name, s in (("subnormal_octa_crash.off", 1e-310), ("huge_octa_nan_points.off", 1e300)):
+    with open(sys.argv[1] + "/" + name, "w") as f:
+        f.write("OFF\n6 8 0\n" + "".join("%r %r %r\n" % (x*s, y*s, z*s) for x, y, z in V) + "".join("3 %d %d %d\n" % t for t in F))
+PY
+expect_exit 2 "subnormal coordinates: refused, no crash" -- "$M" --surface "$WORK/subnormal_octa_crash.off" --facet-size 0.3 --quiet
+expect_stderr "outside the supported scale" "subnormal domain message"
+# Silently wrong (or 'point has a NaN coordinate'): coordinates whose squares overflow.
+expect_exit 2 "huge coordinates: refused" -- "$M" --surface "$WORK/huge_octa_nan_points.off" --facet-size 1e299 --quiet
+expect_stderr "outside the supported scale" "huge domain message"
+# Hang and memory bomb: a detached NRRD header naming a device was read until memory ran out.
+printf 'NRRD0004\ntype: uint8\ndimension: 3\nsizes: 4 4 4\nencoding: raw\ndata file: /dev/zero\n' > "$WORK/devzero_hang.nhdr"
+expect_exit 2 "NRRD data file /dev/zero" -- timeout 60 "$M" --image "$WORK/devzero_hang.nhdr" --quiet
+expect_stderr "not a regular file" "device data file message"
+# Silently ignored: --bounding-radius nan with a catalog surface.
+expect_exit 2 "--bounding-radius nan with --implicit" -- "$M" --implicit sphere --bounding-radius nan --quiet
+expect_stderr "bounding-radius" "bad bounding radius is named"
+# Silently ignored: a directory as --label-cell-size-file; binary garbage was printed raw.
+expect_exit 2 "--label-cell-size-file a directory" -- "$M" --image "$WORK/two.nrrd" --label-cell-size-file "$WORK" --quiet
+printf '\001\002\000\033[2J\r\n' > "$WORK/garbage_sizes.txt"
+expect_exit 2 "binary --label-cell-size-file" -- "$M" --image "$WORK/two.nrrd" --label-cell-size-file "$WORK/garbage_sizes.txt" --quiet
+expect_stderr "garbage_sizes.txt:1: expected 'L S'.*got '.x01.x02.x00.x1b\[2J'" "binary size file: one printable line"
+# Unclear: the oracle's checks did not name the --surface file.
+expect_exit 2 "open surface names the file" -- "$M" --surface "$WORK/open.off" --quiet
+expect_stderr "--surface .*open.off: surface: " "file named in the oracle's message"
+# Silent exit 3: tessera-quality on an inverted mesh said nothing (with --quiet).
+printf 'MeshVersionFormatted 2\nDimension 3\nVertices\n4\n0 0 0 0\n1 0 0 0\n0 1 0 0\n0 0 1 0\nTetrahedra\n1\n1 3 2 4 1\nEnd\n' > "$WORK/inverted_silent.mesh"
+expect_exit 3 "tessera-quality: inverted cell" -- "$Q" "$WORK/inverted_silent.mesh" --quiet
+expect_stderr "1 of 1 cells are inverted or flat" "inverted cells are reported"
+expect_exit 2 "--seed beyond 2^64" -- "$M" --implicit sphere --seed 99999999999999999999 --quiet
+expect_stderr "is out of range" "seed out of range message"
+# Silently wrong: tessera-quality measured a tetrahedron at 1e308 (volume inf, min dihedral 180, exit 0).
+printf 'MeshVersionFormatted 2\nDimension 3\nVertices\n4\n0 0 0 0\n1e308 0 0 0\n0 1e308 0 0\n0 0 1e308 0\nTetrahedra\n1\n1 2 3 4 1\nEnd\n' > "$WORK/huge_quality_inf.mesh"
+expect_exit 2 "tessera-quality: coordinates beyond the double range" -- "$Q" "$WORK/huge_quality_inf.mesh" --quiet
+expect_stderr "outside the supported scale" "quality scale message"
 finish

@@ -17,7 +17,8 @@
 namespace tessera::io::detail {
 
 /// Reads a whole file into memory. Throws InvalidInput "cannot open file 'path'" when it does not
-/// exist or cannot be read. An empty file gives an empty string (readers report it themselves).
+/// exist, cannot be read, is a directory or a device (/dev/zero never ends); pipes are read.
+/// An empty file gives an empty string (readers report it themselves).
 std::string read_file(const std::string& path);
 
 /// Writes `data` to `path` (binary, truncating). Throws InvalidInput when the file cannot be written.
@@ -32,9 +33,13 @@ std::string lower_extension(const std::string& path);
 /// Directory part of `path` with a trailing '/' ("" when the path has no directory).
 std::string directory_of(const std::string& path);
 
-/// Throws InvalidInput "where:line: what" (line 0 omits the line).
+/// `what` as one printable line for an error message: control bytes (from a quoted token of a
+/// binary file: a NUL cut the printed message short, a CR or an escape sequence garbled the
+/// terminal) are written \xNN, and the text is cut after 300 bytes ("...").
+std::string printable(const std::string& what);
+/// Throws InvalidInput "where:line: what" (line 0 omits the line), `what` made printable().
 [[noreturn]] void fail(const std::string& where, std::size_t line, const std::string& what);
-/// Throws InvalidInput "where: what".
+/// Throws InvalidInput "where: what", `what` made printable().
 [[noreturn]] void fail(const std::string& where, const std::string& what);
 
 /// True when `data` starts with the gzip magic bytes 1f 8b.
@@ -46,8 +51,9 @@ std::string gzip_compress(std::string_view data);
 /// dropped) so that its CRC-32 and length are checked. A stream that ends cleanly early gives a
 /// shorter result (the caller compares sizes); a corrupt stream (bad data or checksum), or one cut
 /// anywhere before its trailer ends, throws InvalidInput "where: corrupt gzip data" / "truncated
-/// gzip data".
-std::string gunzip(std::string_view data, std::size_t max_out, const std::string& where);
+/// gzip data". With `check_rest` false, inflation stops at `max_out` bytes, unchecked: a peek
+/// (at a header) for a caller that inflates again with the checks.
+std::string gunzip(std::string_view data, std::size_t max_out, const std::string& where, bool check_rest = true);
 
 /// Line-by-line cursor over a text; strips a trailing '\r'; counts lines from 1.
 class LineReader {
@@ -77,7 +83,7 @@ class TokenReader {
   bool next(std::string_view& tok);
   /// Line of the token last returned (1-based), or of the end of the text.
   std::size_t line_number() const { return line_; }
-  /// Skips the rest of the current line.
+  /// Skips the rest of the current line (up to its LF, or CR).
   void skip_line();
 
  private:

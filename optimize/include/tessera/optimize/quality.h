@@ -59,7 +59,9 @@ struct QualityReport {
   double min_facet_angle_deg = 180;        ///< over the boundary triangles (180 when none)
 };
 
-/// Measures every tetrahedron and boundary triangle of `mesh`.
+/// Measures every tetrahedron and boundary triangle of `mesh`. Throws InvalidInput when the
+/// vertices of its cells reach beyond 2^100 or span less than 2^-100 (the measures would
+/// overflow or underflow in double; the mesher's range).
 QualityReport mesh_quality(const TetMesh& mesh);
 
 /// Smallest triangle angle over a surface (180 when it has no triangle).

@@ -114,8 +114,16 @@ struct MeshResult {
   double seconds_total = 0;
 };
 
+/// The scale of a domain that mesh_domain() accepts (and of a mesh that optimize::mesh_quality()
+/// measures): coordinates within kMaxDomainScale, a bounding radius (an extent) of at least
+/// kMinDomainScale. Lengths are squared and multiplied in double: the octahedron scaled by 2^k
+/// meshed identically for |k| <= 125, then silently wrong; 2^100 leaves a margin.
+inline constexpr double kMaxDomainScale = 0x1p100;
+inline constexpr double kMinDomainScale = 0x1p-100;
+
 /// Meshes the domain of `oracle`: surface refinement, then (unless options.surface_only) volume
-/// refinement. Throws InvalidInput for invalid criteria or an empty domain. Never loops forever:
+/// refinement. Throws InvalidInput for invalid criteria, an empty domain, or a domain outside
+/// kMinDomainScale..kMaxDomainScale (rescale such input). Never loops forever:
 /// the budgets stop it and `status` says so.
 MeshResult mesh_domain(const oracles::Oracle& oracle, const MeshOptions& options);
 
