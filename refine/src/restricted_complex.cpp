@@ -174,7 +174,10 @@ constexpr int kFacetVertex[4][3] = {
 
 RestrictedComplex::RestrictedComplex(const delaunay::Triangulation3& dt,
                                      const oracles::Oracle& oracle)
-    : dt_(dt), oracle_(oracle), weighted_(dt.is_regular()) {}
+    : dt_(dt),
+      oracle_(oracle),
+      weighted_(dt.is_regular()),
+      label_hint_(oracle.label_near_uses_hint()) {}
 
 void RestrictedComplex::set_vertex_kind(Index v, VertexKind kind) {
   grow_vertices(std::size_t(v) + 1);
@@ -264,8 +267,10 @@ void RestrictedComplex::evaluate_cell(Index c) {
   // The label from a neighbour's dual vertex when the oracle can prove that the dual edge
   // between them does not meet the boundary (label_near: exact, a short segment query instead
   // of a ray across the model). Neighbours created in this round and not yet evaluated carry
-  // kUnknownLabel; far and infinite ones carry a conventional 0 and are not used.
-  for (int k = 0; k < 4; ++k) {
+  // kUnknownLabel; far and infinite ones carry a conventional 0 and are not used. An oracle
+  // whose label_near() ignores the hint gets label() directly: the neighbours' records (cache
+  // misses, most of this function's time on a labeled image) are not read.
+  for (int k = 0; label_hint_ && k < 4; ++k) {
     const Index n = dt_.neighbor(c, k);
     if (label_[n] == kUnknownLabel || far_[n] || dt_.is_infinite_cell(n) || !is_finite(ball_[n].center))
       continue;

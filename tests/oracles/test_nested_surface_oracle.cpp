@@ -154,6 +154,7 @@ TEST_CASE("nested_surface_oracle: a hollow surface and a ball inside its cavity"
 TEST_CASE("nested_surface_oracle: label_near agrees with label") {
   const NestedSurfaceOracle o({icosphere({0, 0, 0}, 1.0, 2), icosphere({-0.45, 0, 0}, 0.3, 1),
                                icosphere({0.45, 0, 0}, 0.3, 1)});
+  CHECK(o.label_near_uses_hint());  // the restricted complex then passes its hint
   std::mt19937 rng(4);
   std::uniform_real_distribution<double> u(-1.2, 1.2), v(-0.3, 0.3);
   int differ = 0;

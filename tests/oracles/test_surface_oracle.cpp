@@ -486,6 +486,7 @@ TEST_CASE("surface_oracle: crossings keep the coordinates an axis-aligned face o
 TEST_CASE("surface_oracle: label_near agrees with label, also through edges and on faces") {
   std::mt19937 rng(21);
   auto check_pairs = [&](const SurfaceOracle& o, double lo, double hi, double reach, int n) {
+    CHECK(o.label_near_uses_hint());  // the restricted complex then passes its hint
     std::uniform_real_distribution<double> u(lo, hi), v(-reach, reach);
     int differ = 0;
     for (int i = 0; i < n; ++i) {

@@ -68,6 +68,8 @@ class NestedSurfaceOracle final : public Oracle {
   int label(const Point3& p) const override;
   /// label_q when the closed segment pq meets none of the surfaces (exact), else label(p).
   int label_near(const Point3& p, const Point3& q, int label_q) const override;
+  /// True: label_near() uses its hint.
+  bool label_near_uses_hint() const override { return true; }
   std::optional<Intersection> intersect(const Point3& a, const Point3& b) const override;
   /// Every contact with any surface, in order of t (at most 64 per surface are seen); labels
   /// updated crossing by crossing as in intersect().

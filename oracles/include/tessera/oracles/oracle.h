@@ -107,6 +107,12 @@ class Oracle {
     return label(p);
   }
 
+  /// True when label_near() may use its hint (q, label_q); false when it is label(p) whatever
+  /// the hint, so that a caller can skip finding one (the restricted complex then saves a read
+  /// of the neighbour cells' dual vertices). Default: false; an oracle that overrides
+  /// label_near() returns true.
+  virtual bool label_near_uses_hint() const { return false; }
+
   /// The cheap test: true iff label(a) != label(b) (then a crossing exists on [a, b]).
   virtual bool bipolar(const Point3& a, const Point3& b) const { return label(a) != label(b); }
 

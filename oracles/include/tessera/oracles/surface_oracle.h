@@ -76,6 +76,8 @@ class SurfaceOracle final : public Oracle {
   /// by the crossed component's orientation at each), or label(p) when pq touches the surface
   /// at an edge, a vertex, an end or along a plane.
   int label_near(const Point3& p, const Point3& q, int label_q) const override;
+  /// True: label_near() uses its hint.
+  bool label_near_uses_hint() const override { return true; }
   /// True iff the closed segment ab meets a triangle of the surface (exact).
   bool segment_meets_surface(const Point3& a, const Point3& b) const;
   std::optional<Intersection> intersect(const Point3& a, const Point3& b) const override;

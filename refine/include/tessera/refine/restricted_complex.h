@@ -173,6 +173,7 @@ class RestrictedComplex {
   std::uint32_t round_counter_ = 0;
   std::size_t missed_ = 0;
   bool weighted_ = false;  // a regular triangulation: orthocenters instead of circumcenters
+  bool label_hint_ = false;  // the oracle's label_near() uses a neighbour's dual vertex
 };
 
 /// Circumcenter of the tetrahedron a, b, c, d: Cramer's rule when its result is equidistant
