@@ -193,6 +193,7 @@ int run(Options& o) {
   Timer total;
   const oracles::LabelSizes sizes = label_sizes(o);  // parse before the (possibly slow) oracle
   const auto oracle = make_oracle(o);
+  refine::check_domain_scale(*oracle);  // before a default size derived from it is announced
   // Per-label cell size: the field gives sizes[label at the circumcenter], --cell-size elsewhere.
   if (!sizes.empty()) o.mesh.cell.size_field = oracles::label_sizing_field(*oracle, sizes, o.mesh.cell.size);
   // Without a size or distance bound the angle and manifold criteria alone can stop on a mesh of

@@ -446,7 +446,6 @@ MeshResult mesh_domain(const oracles::Oracle& oracle, const MeshOptions& options
   return mesh_domain(mc, options);
 }
 
-namespace {
 // The octahedron scaled by 2^k meshed identically for |k| <= 125; at 2^135 and 2^-130 the meshes
 // differed silently (other vertex counts, minimum dihedral 90 or 0 degrees), 2^-180 failed an
 // assertion, and 2^260 gave a "done" mesh of 4 cells without a surface.
@@ -461,7 +460,6 @@ void check_domain_scale(const oracles::Oracle& oracle) {
     throw InvalidInput(os.str());
   }
 }
-}  // namespace
 
 MeshResult mesh_domain(MeshComplex& complex, const MeshOptions& options) {
   check_domain_scale(complex.oracle());

@@ -188,6 +188,9 @@ expect_stderr "outside the supported scale" "subnormal domain message"
 # Silently wrong (or 'point has a NaN coordinate'): coordinates whose squares overflow.
 expect_exit 2 "huge coordinates: refused" -- "$M" --surface "$WORK/huge_octa_nan_points.off" --facet-size 1e299 --quiet
 expect_stderr "outside the supported scale" "huge domain message"
+# Two lines: without --facet-size the default derived from the domain was announced first.
+expect_exit 2 "huge coordinates, default sizes: refused" -- "$M" --surface "$WORK/huge_octa_nan_points.off" --quiet
+expect_stderr "outside the supported scale" "huge domain message, no default-size warning before it"
 # Hang and memory bomb: a detached NRRD header naming a device was read until memory ran out.
 printf 'NRRD0004\ntype: uint8\ndimension: 3\nsizes: 4 4 4\nencoding: raw\ndata file: /dev/zero\n' > "$WORK/devzero_hang.nhdr"
 expect_exit 2 "NRRD data file /dev/zero" -- timeout 60 "$M" --image "$WORK/devzero_hang.nhdr" --quiet

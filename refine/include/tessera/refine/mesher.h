@@ -121,6 +121,11 @@ struct MeshResult {
 inline constexpr double kMaxDomainScale = 0x1p100;
 inline constexpr double kMinDomainScale = 0x1p-100;
 
+/// Throws InvalidInput (one line, saying "rescale the input") when the oracle's bounding sphere
+/// is outside kMinDomainScale..kMaxDomainScale. mesh_domain() calls it first; a tool may call
+/// it before deriving defaults from the domain's size.
+void check_domain_scale(const oracles::Oracle& oracle);
+
 /// Meshes the domain of `oracle`: surface refinement, then (unless options.surface_only) volume
 /// refinement. Throws InvalidInput for invalid criteria, an empty domain, or a domain outside
 /// kMinDomainScale..kMaxDomainScale (rescale such input). Never loops forever:
