@@ -133,6 +133,11 @@ int SurfaceOracle::side_weight(Index t, Sign s1) const {
   return (s1 == Sign::NEGATIVE ? 1 : -1) * orientation_[std::size_t(component_[t])];
 }
 
+namespace {
+/// Rays winding() shoots before it gives up on a point (the last ones 2^60 times longer).
+constexpr std::uint64_t kMaxRayAttempts = 2048;
+}  // namespace
+
 int SurfaceOracle::winding(const Point3& p) const {
   // Outside the (exact) vertex box nothing encloses p; this also keeps the far point of the ray
   // beyond the box for every p tested below (far_ > the box diagonal).
@@ -164,11 +169,23 @@ int SurfaceOracle::winding(const Point3& p) const {
   Point3 inward_dir{0, 0, 0};
   double tilt = 0.25;
   for (std::uint64_t attempt = 0;; ++attempt) {
+    // Far points are rounded to doubles: where the model is small against its coordinates' ulp
+    // (an octahedron of radius 1 at 1e15: ulp 0.125) only a few far points exist near p, and
+    // every one of them could be degenerate (the loop never ended). Each 16 further attempts
+    // double the ray's length (any far point outside the box is a valid reference), so the
+    // directions get finer; the first 16 rays are unchanged.
+    if (attempt >= kMaxRayAttempts)
+      throw InvalidInput("surface oracle: no non-degenerate ray from a point near (" + std::to_string(p.x) + ", " +
+                         std::to_string(p.y) + ", " + std::to_string(p.z) +
+                         ") after " + std::to_string(kMaxRayAttempts) +
+                         " rays: the model is too small for the precision of its coordinates (translate it "
+                         "towards the origin)");
+    const double longer = std::ldexp(1.0, int(std::min<std::uint64_t>(attempt / 16, 60)));
     Point3 dir;
     double len;
     if (inward) {
       dir = inward_dir + tilt * ray_direction(attempt * 7919u + 17u);
-      len = far_ / norm(dir);
+      len = longer * far_ / norm(dir);
     } else if (attempt == 0 && options_.first_ray_direction) {
       dir = (1.0 / norm(*options_.first_ray_direction)) * *options_.first_ray_direction;
       len = far_;
@@ -176,7 +193,7 @@ int SurfaceOracle::winding(const Point3& p) const {
       dir = 0.5 * ray_direction(attempt * 7919u + 17u);
       dir[axis] = double(side);
       // Beyond the face along `axis` (the axis component is exactly +-1): outside the box.
-      len = nearest + 1e-3 * far_;
+      len = longer * (nearest + 1e-3 * far_);
     }
     const Point3 q = p + len * dir;
     int w = 0;

@@ -188,6 +188,19 @@ expect_stderr "outside the supported scale" "subnormal domain message"
 # Silently wrong (or 'point has a NaN coordinate'): coordinates whose squares overflow.
 expect_exit 2 "huge coordinates: refused" -- "$M" --surface "$WORK/huge_octa_nan_points.off" --facet-size 1e299 --quiet
 expect_stderr "outside the supported scale" "huge domain message"
+# Hang (the time budget never reached): an octahedron of radius 1 at 1e15 (ulp 0.125), where every
+# far point of the inside test's rays near a vertex was degenerate. Now it ends, with a status.
+python3 - "$WORK" <<'PY'
+import sys
+c = 1e15
+V = [(1, 0, 0), (-1, 0, 0), (0, 1, 0), (0, -1, 0), (0, 0, 1), (0, 0, -1)]
+F = [(0, 2, 4), (2, 1, 4), (1, 3, 4), (3, 0, 4), (2, 0, 5), (1, 2, 5), (3, 1, 5), (0, 3, 5)]
+with open(sys.argv[1] + "/far_offset_ray_hang.off", "w") as f:
+    f.write("OFF\n6 8 0\n" + "".join("%r %r %r\n" % (x + c, y + c, z + c) for x, y, z in V) + "".join("3 %d %d %d\n" % t for t in F))
+PY
+rc=0
+timeout 60 "$M" --surface "$WORK/far_offset_ray_hang.off" --facet-size 0.1 --facet-distance 0.01 --quiet > /dev/null 2>&1 || rc=$?
+if [ "$rc" -eq 124 ]; then echo "FAIL: far-offset octahedron: still hangs"; failures=$((failures + 1)); fi
 # Two lines: without --facet-size the default derived from the domain was announced first.
 expect_exit 2 "huge coordinates, default sizes: refused" -- "$M" --surface "$WORK/huge_octa_nan_points.off" --quiet
 expect_stderr "outside the supported scale" "huge domain message, no default-size warning before it"
