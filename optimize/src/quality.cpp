@@ -7,7 +7,6 @@
 #include <numbers>
 #include <sstream>
 
-#include "tessera/common/error.h"
 #include "tessera/refine/mesher.h"
 
 namespace tessera::optimize {
@@ -93,8 +92,8 @@ namespace {
 // The measures square and cube lengths in double: the mesher's range (refine/mesher.h). A
 // tetrahedron at 1e308 had volume inf and a minimum dihedral of 180 above a maximum of 0; one at
 // 1e-320 was "inverted" (volume 0).
-void check_scale(const TetMesh& mesh) {
-  constexpr double kMax = refine::kMaxDomainScale, kMinExtent = refine::kMinDomainScale;
+void check_mesh_scale(const TetMesh& mesh) {
+  constexpr double kMax = refine::kMaxDomainScale;
   Point3 lo{kMax, kMax, kMax}, hi{-kMax, -kMax, -kMax};
   auto add = [&](Index v) {
     for (std::size_t i = 0; i < 3; ++i) lo[i] = std::min(lo[i], mesh.vertices[v][i]), hi[i] = std::max(hi[i], mesh.vertices[v][i]);
@@ -104,17 +103,14 @@ void check_scale(const TetMesh& mesh) {
   if (mesh.tets.empty() && mesh.triangles.empty()) return;
   const double extent = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z});
   const double reach = std::max({-lo.x, -lo.y, -lo.z, hi.x, hi.y, hi.z});
-  if (!(reach <= kMax) || !(extent >= kMinExtent)) {
-    std::ostringstream os;
-    os << "mesh_quality: the mesh's bounding box (extent " << extent << ", coordinates up to " << reach
-       << ") is outside the supported scale: extent >= 2^-100 (7.9e-31) and coordinates within 2^100 (1.3e30)";
-    throw InvalidInput(os.str());
-  }
+  std::ostringstream os;
+  os << "mesh_quality: the mesh's bounding box (extent " << extent << ", coordinates up to " << reach << ")";
+  refine::check_scale(os.str(), extent, reach);
 }
 }  // namespace
 
 QualityReport mesh_quality(const TetMesh& mesh) {
-  check_scale(mesh);
+  check_mesh_scale(mesh);
   QualityReport r;
   r.cells = mesh.tets.size();
   for (std::size_t t = 0; t < mesh.tets.size(); ++t) {

@@ -449,16 +449,21 @@ MeshResult mesh_domain(const oracles::Oracle& oracle, const MeshOptions& options
 // The octahedron scaled by 2^k meshed identically for |k| <= 125; at 2^135 and 2^-130 the meshes
 // differed silently (other vertex counts, minimum dihedral 90 or 0 degrees), 2^-180 failed an
 // assertion, and 2^260 gave a "done" mesh of 4 cells without a surface.
+void check_scale(const std::string& what, double size, double reach) {
+  if (size >= kMinDomainScale && reach <= kMaxDomainScale) return;
+  std::ostringstream os;
+  os << what << " is outside the supported scale: size >= 2^-100 (7.9e-31) and coordinates within 2^100 "
+     << "(1.3e30); rescale the input";
+  throw InvalidInput(os.str());
+}
+
 void check_domain_scale(const oracles::Oracle& oracle) {
   const oracles::Sphere3 bs = oracle.bounding_sphere();
   const double reach = std::max({std::fabs(bs.center.x), std::fabs(bs.center.y), std::fabs(bs.center.z)}) + bs.radius;
-  if (!(bs.radius >= kMinDomainScale) || !(reach <= kMaxDomainScale)) {
-    std::ostringstream os;
-    os << "mesh_domain: the domain's bounding sphere (radius " << bs.radius << ", centre (" << bs.center.x << ", "
-       << bs.center.y << ", " << bs.center.z << ")) is outside the supported scale: radius >= 2^-100 (7.9e-31) "
-       << "and coordinates within 2^100 (1.3e30); rescale the input";
-    throw InvalidInput(os.str());
-  }
+  std::ostringstream os;
+  os << "mesh_domain: the domain's bounding sphere (radius " << bs.radius << ", centre (" << bs.center.x << ", "
+     << bs.center.y << ", " << bs.center.z << "))";
+  check_scale(os.str(), bs.radius, reach);
 }
 
 MeshResult mesh_domain(MeshComplex& complex, const MeshOptions& options) {

@@ -121,8 +121,13 @@ struct MeshResult {
 inline constexpr double kMaxDomainScale = 0x1p100;
 inline constexpr double kMinDomainScale = 0x1p-100;
 
-/// Throws InvalidInput (one line, saying "rescale the input") when the oracle's bounding sphere
-/// is outside kMinDomainScale..kMaxDomainScale. mesh_domain() calls it first; a tool may call
+/// Throws InvalidInput (one line, starting with `what`, saying "rescale the input") unless
+/// size >= kMinDomainScale and reach <= kMaxDomainScale (false on NaN): `size` a bounding radius
+/// or extent, `reach` the largest absolute coordinate. The one range test of mesh_domain() and
+/// optimize::mesh_quality().
+void check_scale(const std::string& what, double size, double reach);
+
+/// check_scale() on the oracle's bounding sphere. mesh_domain() calls it first; a tool may call
 /// it before deriving defaults from the domain's size.
 void check_domain_scale(const oracles::Oracle& oracle);
 
